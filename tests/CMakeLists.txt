@@ -1,0 +1,7 @@
+# tests/ mirrors the source tree; each enabled component's tests live in tests/<component>.
+add_subdirectory(support)
+foreach(component IN LISTS LEGD_COMPONENTS)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    add_subdirectory(${component})
+  endif()
+endforeach()
