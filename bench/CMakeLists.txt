@@ -1,0 +1,10 @@
+# Benchmarks (Google Benchmark or bench tools that print FIGURE lines); never run by ctest.
+foreach(sub IN ITEMS dynamics qp daemon drivers)
+  set(component ${sub})
+  if(sub STREQUAL "qp")
+    set(component controllers)
+  endif()
+  if(component IN_LIST LEGD_COMPONENTS AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()

@@ -1,0 +1,6 @@
+# Tests of controllers/, one folder per part.
+foreach(sub IN ITEMS qp api impedance_qp)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
