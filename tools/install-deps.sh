@@ -14,7 +14,8 @@ packages=(
   liburdfdom-dev
   libcli11-dev
   libsystemd-dev
-  libmujoco-dev
+  # libqhull-dev: the mujoco::mujoco CMake target lists /usr/include/libqhull_r
+  libmujoco-dev libqhull-dev
   can-utils
   user-mode-linux kmod iproute2
   gnuplot-nox

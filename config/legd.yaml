@@ -1,0 +1,94 @@
+# legd.yaml: the daemon's default configuration for an ANYmal-B-class quadruped.
+#
+# Everything that is not the robot description (that is the URDF). Loaded and checked by
+# legd::config::load_config (config/README.md lists every key, its unit and its range).
+# Every key is checked: a key the loader does not know is an error, not silently ignored.
+# Relative paths are relative to the directory of this file.
+
+robot:
+  urdf: robot/anymal_b.urdf        # path to the URDF (relative to this file)
+  # Joint order everywhere (config, dynamics, CAN, LCM): LF, RF, LH, RH; per leg HAA,
+  # HFE, KFE. Every movable URDF joint appears here exactly once.
+  joint_order: [LF_HAA, LF_HFE, LF_KFE,
+                RF_HAA, RF_HFE, RF_KFE,
+                LH_HAA, LH_HFE, LH_KFE,
+                RH_HAA, RH_HFE, RH_KFE]
+
+can:
+  # One bus per leg, CAN FD. The key is legd's name for the bus; `interface` is the
+  # SocketCAN network interface (defaults to the key; the simulator uses vcan0..vcan3).
+  buses:
+    can0:
+      fd: true                     # CAN FD frames (false: classic CAN 2.0)
+      nominal_bitrate: 1000000     # [bit/s] arbitration phase
+      data_bitrate: 5000000        # [bit/s] FD data phase (only with fd: true)
+    can1:
+      fd: true                     # CAN FD frames
+      nominal_bitrate: 1000000     # [bit/s]
+      data_bitrate: 5000000        # [bit/s]
+    can2:
+      fd: true                     # CAN FD frames
+      nominal_bitrate: 1000000     # [bit/s]
+      data_bitrate: 5000000        # [bit/s]
+    can3:
+      fd: true                     # CAN FD frames
+      nominal_bitrate: 1000000     # [bit/s]
+      data_bitrate: 5000000        # [bit/s]
+  # Each joint's drive: its bus and node id ([1, 127], unique on its bus, IMU included).
+  joints:
+    LF_HAA: {bus: can0, node_id: 1}   # node id: dimensionless
+    LF_HFE: {bus: can0, node_id: 2}
+    LF_KFE: {bus: can0, node_id: 3}
+    RF_HAA: {bus: can1, node_id: 1}
+    RF_HFE: {bus: can1, node_id: 2}
+    RF_KFE: {bus: can1, node_id: 3}
+    LH_HAA: {bus: can2, node_id: 1}
+    LH_HFE: {bus: can2, node_id: 2}
+    LH_KFE: {bus: can2, node_id: 3}
+    RH_HAA: {bus: can3, node_id: 1}
+    RH_HFE: {bus: can3, node_id: 2}
+    RH_KFE: {bus: can3, node_id: 3}
+  imu: {bus: can0, node_id: 10}       # the CAN IMU: bus and node id [1, 127]
+
+drives:
+  # Limits the daemon enforces on every command, for every joint unless overridden below.
+  limits:
+    torque: 40.0                   # [Nm] |command torque| <= this (drive's command limit)
+    velocity: 15.0                 # [rad/s] |joint velocity| above this stops the robot
+    position: {lower: -9.42, upper: 9.42}   # [rad] joint position bounds
+  # Per-joint overrides of `limits` (same keys, each optional), e.g.
+  #   LF_KFE: {position: {lower: -2.8, upper: 0.2}}
+  joints: {}
+  watchdog_timeout_ms: 20          # [ms] drive stops itself when commands stop this long
+  torque_rate_limit: 4000.0        # [Nm/s] max change of command torque (10 Nm per tick at 400 Hz)
+
+loop:
+  rate_hz: 400                     # [Hz] control loop rate (period 2500 us)
+  rt_priority: 80                  # SCHED_FIFO priority of the RT thread [1, 99]
+  cpu_affinity: [1]                # CPU indices the RT thread may run on ([] = any)
+  development_run: false           # true: run even if mlockall/SCHED_FIFO/affinity fail
+  overrun_limit: 10                # [ticks] consecutive overruns before the safe stop
+  reply_deadline_us: 1500          # [us] after a tick's start, drive replies must be in
+
+controller:
+  plugin: liblegd_impedance_qp.so  # shared object; a bare name is searched by dlopen
+  config: controllers/impedance_qp.yaml   # the plugin's own file (opaque here), optional
+
+gains:
+  # Joint PD gains of the daemon's own states, per joint kind (the joint name's suffix).
+  stand_up:
+    kp: {HAA: 80.0, HFE: 80.0, KFE: 80.0}   # [Nm/rad]
+    kd: {HAA: 2.0, HFE: 2.0, KFE: 2.0}      # [Nm s/rad]
+  damping:
+    kd: {HAA: 1.0, HFE: 1.0, KFE: 1.0}      # [Nm s/rad] (damping has no stiffness)
+
+lcm:
+  url: "udpm://239.255.76.67:7667?ttl=0"    # LCM provider URL; ttl=0: this host only
+  # Telemetry channels: publish every `decimation`-th tick [ticks, >= 1].
+  channels:
+    LEGD_STATE: {decimation: 1}             # 400 Hz
+    LEGD_COMMAND: {decimation: 1}           # 400 Hz
+    LEGD_STATUS: {decimation: 40}           # 10 Hz
+
+logging:
+  level: info                      # trace, debug, info, warn, error, critical, off
