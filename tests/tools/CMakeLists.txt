@@ -1,0 +1,6 @@
+# Tests of tools/, one folder per tool.
+foreach(sub IN ITEMS sim lcm)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()

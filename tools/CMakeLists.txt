@@ -1,0 +1,6 @@
+# tools/: programs around the daemon (simulator, LCM CLIs). Scripts need no build.
+foreach(sub IN ITEMS sim lcm)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
+    add_subdirectory(${sub})
+  endif()
+endforeach()
