@@ -1,0 +1,49 @@
+#pragma once
+// Fault and traffic counters of one CAN bus, kept by the transport on every send and
+// receive and copied into telemetry once per tick.
+//
+// Plain data, real-time safe: the counters only ever grow (from 0 at open) and are
+// updated by the thread that calls send()/receive(); copy the struct to hand it to
+// another thread.
+
+#include <cstdint>
+
+namespace legd::drivers {
+
+struct BusCounters {
+  // --- transmit ---------------------------------------------------------------------
+  /// Frames the kernel accepted for transmission.
+  std::uint64_t tx_frames = 0;
+  /// send() calls cut short because the socket's send buffer was full (EAGAIN).
+  std::uint64_t tx_would_block = 0;
+  /// send() calls cut short because the interface's queue was full (ENOBUFS); on real
+  /// hardware the usual sign of a bus that is off, unterminated or overloaded.
+  std::uint64_t tx_no_buffer = 0;
+  /// Frames given to send() and not sent because of the two faults above or tx_errors.
+  /// They are dropped, not queued: the next tick sends fresh commands.
+  std::uint64_t tx_dropped = 0;
+  /// Frames refused before sending because validate() failed (or FD on a classic bus).
+  std::uint64_t tx_bad_frames = 0;
+  /// send() calls cut short by any other error (ENETDOWN: interface down, ...).
+  std::uint64_t tx_errors = 0;
+  /// errno of the latest tx_errors, 0 if none.
+  int tx_last_errno = 0;
+
+  // --- receive ----------------------------------------------------------------------
+  /// Frames handed to the caller, error frames included.
+  std::uint64_t rx_frames = 0;
+  /// Frames the kernel dropped because this socket's receive queue was full
+  /// (SO_RXQ_OVFL). Learnt from the next frame that does get queued, so a loss shows up
+  /// one received frame late.
+  std::uint64_t rx_overflow = 0;
+  /// Error frames received (only counted when error frames were opted in).
+  std::uint64_t rx_error_frames = 0;
+  /// Frames received and discarded: wrong size, truncated, remote requests (RTR).
+  std::uint64_t rx_bad_frames = 0;
+  /// receive() calls cut short by an error other than "nothing to read".
+  std::uint64_t rx_errors = 0;
+  /// errno of the latest rx_errors, 0 if none.
+  int rx_last_errno = 0;
+};
+
+}  // namespace legd::drivers
