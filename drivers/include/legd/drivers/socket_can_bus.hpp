@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "legd/drivers/bus_counters.hpp"
+#include "legd/drivers/can_bus.hpp"
 #include "legd/drivers/can_frame.hpp"
 
 namespace legd::drivers {
@@ -50,13 +51,14 @@ struct SocketCanOptions {
   int receive_buffer_bytes = 0;
 };
 
-class SocketCanBus {
+/// A CanBus (legd/drivers/can_bus.hpp) on a kernel socket.
+class SocketCanBus final : public CanBus {
  public:
   /// A closed bus; open() it at configure time. Does not allocate.
   SocketCanBus() noexcept;
   /// Same as default construction followed by open(). Not real-time safe.
   SocketCanBus(std::string_view interface, const SocketCanOptions& options);
-  ~SocketCanBus();
+  ~SocketCanBus() override;
   SocketCanBus(SocketCanBus&& other) noexcept;
   SocketCanBus& operator=(SocketCanBus&& other) noexcept;
   SocketCanBus(const SocketCanBus&) = delete;
@@ -82,16 +84,16 @@ class SocketCanBus {
   /// the rest of the span is dropped and counted (tx_would_block / tx_no_buffer,
   /// tx_dropped). Real-time safe: no allocation, no exception, non-blocking system calls.
   /// @return frames accepted by the kernel, <= frames.size().
-  std::size_t send(std::span<const CanFrame> frames) noexcept;
+  std::size_t send(std::span<const CanFrame> frames) noexcept override;
 
   /// Moves the frames already waiting into `out`, oldest first, without blocking: one
   /// recvmmsg call per max_batch frames, until `out` is full or nothing is left.
   /// Real-time safe: no allocation, no exception, non-blocking system calls.
   /// @return frames written to the front of `out`; 0 if none were waiting.
-  std::size_t receive(std::span<CanFrame> out) noexcept;
+  std::size_t receive(std::span<CanFrame> out) noexcept override;
 
   /// Counters since open(). Real-time safe.
-  [[nodiscard]] const BusCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const BusCounters& counters() const noexcept override { return counters_; }
   /// True between a successful open() and close(). Real-time safe.
   [[nodiscard]] bool is_open() const noexcept { return fd_ >= 0; }
   /// The socket's file descriptor (-1 if closed), to wait on with poll/epoll. Real-time safe.
