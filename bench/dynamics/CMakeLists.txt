@@ -1,0 +1,5 @@
+# bench_dynamics: legd::dynamics against MuJoCo 2.2.2 on the same model, one run.
+find_package(mujoco REQUIRED)
+legd_add_executable(bench_dynamics SOURCES bench_dynamics.cpp
+                    DEPS legd::dynamics legd::dynamics_urdf mujoco::mujoco benchmark::benchmark)
+target_compile_definitions(bench_dynamics PRIVATE LEGD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
