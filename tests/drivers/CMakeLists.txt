@@ -23,3 +23,34 @@ add_test(NAME vcan_run_times_out
 set_tests_properties(vcan_run_makes_interfaces vcan_run_carries_status vcan_run_native_mode
                      vcan_run_times_out
                      PROPERTIES LABELS vcan TIMEOUT 300)
+
+# legd's CAN protocol, the drive-side watchdog model and the in-memory bus: any host.
+legd_add_test(test_protocol_codec SOURCES protocol_codec_test.cpp LIBS legd::drivers)
+legd_add_test(test_drive_watchdog SOURCES drive_watchdog_test.cpp LIBS legd::drivers)
+legd_add_test(test_in_memory_bus SOURCES in_memory_bus_test.cpp
+              LIBS legd::drivers legd::test_support)
+
+# What needs the configuration: bus budget (and its CLI), robot interface.
+if(TARGET legd_drivers_robot)
+  legd_add_test(test_bus_budget SOURCES bus_budget_test.cpp
+                LIBS legd::drivers_robot legd::test_support)
+  legd_add_test(test_robot_interface SOURCES robot_interface_test.cpp
+                LIBS legd::drivers_robot legd::test_support)
+  legd_add_test(test_robot_interface_vcan VCAN 4 SOURCES robot_interface_vcan_test.cpp
+                LIBS legd::drivers_robot legd::test_support Threads::Threads)
+
+  # legd-bus-budget: FIGURE lines and exit 0 for the default config; exit 1 and the
+  # reason for an overloaded one. (The exit status is echoed: with a pass regex ctest
+  # ignores it.)
+  add_test(NAME bus_budget_cli_default
+           COMMAND sh -c "\"$1\" \"$2\"; echo \"exit=$?\"" sh
+                   $<TARGET_FILE:legd-bus-budget> ${PROJECT_SOURCE_DIR}/config/legd.yaml)
+  set_tests_properties(bus_budget_cli_default PROPERTIES PASS_REGULAR_EXPRESSION
+    "^FIGURE can.bus_load.can0 [0-9.]+ %\nFIGURE can.bus_load.can1 [0-9.]+ %\nFIGURE can.bus_load.can2 [0-9.]+ %\nFIGURE can.bus_load.can3 [0-9.]+ %\nexit=0\n$")
+  add_test(NAME bus_budget_cli_overloaded
+           COMMAND sh -c "\"$1\" \"$2\" 2>&1; echo \"exit=$?\"" sh
+                   $<TARGET_FILE:legd-bus-budget>
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/overloaded_one_bus.yaml)
+  set_tests_properties(bus_budget_cli_overloaded PROPERTIES PASS_REGULAR_EXPRESSION
+    "FIGURE can.bus_load.can0 [0-9.]+ %.*CAN bus can0: worst-case load [0-9.]+ % .*over the 80 % limit.*exit=1")
+endif()

@@ -1,0 +1,64 @@
+#pragma once
+// An in-memory CAN bus with two ends, for unit tests and host benchmarks only: what one
+// end sends, the other receives, in order, like two sockets on one vcan interface (an
+// end does not receive its own frames). The same CanBus contract as SocketCanBus:
+// validate() and the FD rule on send, counters, never blocking.
+//
+// Each direction is a ring of fixed capacity, allocated by make_in_memory_bus_pair(). A
+// frame sent to a full ring is lost and counted as rx_overflow at the receiving end (the
+// kernel drops on the receive queue the same way); the sender still counts it as sent.
+//
+// Not thread-safe: both ends must be used from one thread (tests run the host and the
+// fake drives in turn). Use vcan for tests with threads.
+
+#include <cstddef>
+#include <memory>
+#include <utility>
+
+#include "legd/drivers/can_bus.hpp"
+
+namespace legd::drivers {
+
+struct InMemoryBusOptions {
+  /// Frames each direction holds before dropping; >= 1.
+  std::size_t capacity = 256;
+  /// Carry CAN FD frames (both ends). false: FD frames are refused like on a classic socket.
+  bool fd = true;
+};
+
+class InMemoryCanBus final : public CanBus {
+ public:
+  /// A detached end: send drops everything (tx_errors), receive returns 0.
+  InMemoryCanBus() noexcept;
+  ~InMemoryCanBus() override;
+  InMemoryCanBus(InMemoryCanBus&&) noexcept;
+  InMemoryCanBus& operator=(InMemoryCanBus&&) noexcept;
+  InMemoryCanBus(const InMemoryCanBus&) = delete;
+  InMemoryCanBus& operator=(const InMemoryCanBus&) = delete;
+
+  /// Real-time safe.
+  std::size_t send(std::span<const CanFrame> frames) noexcept override;
+  /// Real-time safe.
+  std::size_t receive(std::span<CanFrame> out) noexcept override;
+  /// Real-time safe.
+  [[nodiscard]] const BusCounters& counters() const noexcept override { return counters_; }
+  /// Frames waiting to be received at this end.
+  [[nodiscard]] std::size_t pending() const noexcept;
+
+ private:
+  struct Shared;
+  friend std::pair<InMemoryCanBus, InMemoryCanBus> make_in_memory_bus_pair(
+      const InMemoryBusOptions& options);
+  InMemoryCanBus(std::shared_ptr<Shared> shared, int side) noexcept;
+
+  std::shared_ptr<Shared> shared_;
+  int side_ = 0;  // 0 or 1: receives from ring side_, sends into ring 1 - side_
+  BusCounters counters_;
+};
+
+/// Two connected ends. Not real-time safe (allocates the rings).
+/// @throws std::invalid_argument capacity 0.
+std::pair<InMemoryCanBus, InMemoryCanBus> make_in_memory_bus_pair(
+    const InMemoryBusOptions& options = {});
+
+}  // namespace legd::drivers
