@@ -1,5 +1,5 @@
 # Benchmarks (Google Benchmark or bench tools that print FIGURE lines); never run by ctest.
-foreach(sub IN ITEMS dynamics qp daemon drivers)
+foreach(sub IN ITEMS dynamics qp controllers daemon drivers)
   set(component ${sub})
   if(sub STREQUAL "qp")
     set(component controllers)
