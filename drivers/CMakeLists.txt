@@ -1,7 +1,7 @@
 # legd::drivers: the CAN transport (SocketCAN, in-memory pair) and legd's CAN protocol
 # (pure encode/decode, freshness rule, drive-side watchdog model).
 legd_add_library(drivers STATIC
-  SOURCES src/can_frame.cpp src/socket_can_open.cpp src/socket_can_io.cpp
+  SOURCES src/can_frame.cpp src/error_frame.cpp src/socket_can_open.cpp src/socket_can_io.cpp
           src/in_memory_bus.cpp src/protocol/codec.cpp src/protocol/drive_watchdog.cpp
   DEPS legd::common)
 

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "legd/common/check.hpp"
+#include "legd/drivers/error_frame.hpp"
 #include "legd/drivers/socket_can_bus.hpp"
 #include "socket_can_wire.hpp"
 
@@ -111,7 +112,7 @@ std::size_t SocketCanBus::receive(std::span<CanFrame> out) noexcept {
         ++counters_.rx_bad_frames;
         continue;
       }
-      if (frame.error) ++counters_.rx_error_frames;
+      if (frame.error) count_error_frame(frame, counters_);
       ++counters_.rx_frames;
       ++written;
     }

@@ -1,7 +1,7 @@
 # Tests of legd::drivers. Host tests run anywhere; `VCAN` tests run through tools/vcan-run
 # (natively in a network namespace where the kernel has vcan, else in user-mode Linux).
 
-legd_add_test(test_can_frame SOURCES can_frame_test.cpp LIBS legd::drivers)
+legd_add_test(test_can_frame SOURCES can_frame_test.cpp error_frame_test.cpp LIBS legd::drivers)
 legd_add_test(test_socket_can_open SOURCES socket_can_open_test.cpp LIBS legd::drivers)
 legd_add_test(test_socket_can_vcan VCAN 1 SOURCES socket_can_vcan_test.cpp
               LIBS legd::drivers legd::test_support)

@@ -36,8 +36,13 @@ struct BusCounters {
   /// (SO_RXQ_OVFL). Learnt from the next frame that does get queued, so a loss shows up
   /// one received frame late.
   std::uint64_t rx_overflow = 0;
-  /// Error frames received (only counted when error frames were opted in).
+  /// Error frames received (only counted when error frames were opted in), and of
+  /// those, the ones reporting each bus fault (classify_error_frame, error_frame.hpp).
   std::uint64_t rx_error_frames = 0;
+  std::uint64_t bus_off = 0;             ///< the controller went bus-off
+  std::uint64_t error_passive = 0;       ///< an error counter reached error-passive
+  std::uint64_t error_warning = 0;       ///< an error counter reached the warning level
+  std::uint64_t controller_overflow = 0; ///< the controller's own buffers overflowed
   /// Frames received and discarded: wrong size, truncated, remote requests (RTR).
   std::uint64_t rx_bad_frames = 0;
   /// receive() calls cut short by an error other than "nothing to read".
