@@ -1,0 +1,142 @@
+#pragma once
+// The whole-body controller of Xin et al. 2020 on one ANYmal-class model: per tick
+//   terms (M, h, Jacobians)  ->  projection (P, Mc; eq. 3-9)
+//   -> torso 6-D and swing-foot 3-D impedance in motion space (eq. 15-18)
+//   -> tau_m = P (Jb' Fb + sum Js' Fs) (eq. 25) with optional compensation (eq. 26, 29)
+//   -> QP (eq. 37, or 38-39) -> joint torques.
+// The contact point of a foot is the lowest point of its foot sphere along the contact
+// normal, a point of the shank body recomputed every tick (docs/controller.md).
+//
+// Construction (from a Model) allocates; every per-tick call is real-time safe.
+
+#include "legd/dynamics/data.hpp"
+#include "legd/dynamics/model.hpp"
+#include "legd/dynamics/whole_body.hpp"
+#include "legd/impedance_qp/contact_qp.hpp"
+#include "legd/impedance_qp/gait.hpp"
+#include "legd/impedance_qp/projection.hpp"
+#include "legd/impedance_qp/types.hpp"
+
+#include <array>
+#include <memory>
+#include <string>
+
+namespace legd::impedance_qp {
+
+struct ControllerSettings {
+  Vec6 torso_stiffness = (Vec6() << 1000, 800, 1000, 200, 200, 200).finished();  ///< Table 3 [N/m, Nm/rad]
+  Vec6 torso_damping = (Vec6() << 250, 250, 250, 10, 10, 10).finished();        ///< Table 3 [N s/m, Nm s/rad]
+  Vec3 swing_stiffness = Vec3::Constant(250.0);  ///< Table 3 [N/m]
+  Vec3 swing_damping = Vec3::Constant(20.0);     ///< Table 3 [N s/m]
+  double lambda_damping = 1e-4;   ///< relative damping of the robust inverse for Lambda_c
+  ContactQpSettings qp;
+  bool swing_null_space = false;  ///< eq. (38)-(39) instead of (37)
+  bool compensation = false;      ///< eq. (29) on
+  double estimate_time_constant = 0.05;  ///< [s] low-pass of F_hat = K_d e
+  double compensation_ramp = 0.5;        ///< [s] blend-in of the latched F_hat
+  double foot_radius = 0.031;            ///< [m] foot sphere radius
+  double foot_sphere_offset = 0.02325;   ///< [m] sphere centre above the foot frame (its z)
+  std::array<std::string, kFeet> foot_frames{"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"};
+  std::string base_frame = "base";
+};
+
+/// Desired motion of one tick (world frame).
+struct Targets {
+  StanceMask stance = kAllStance;
+  Vec3 p_WB = Vec3::Zero(), v_WB = Vec3::Zero(), a_WB = Vec3::Zero();  ///< base origin
+  Mat3 R_WB = Mat3::Identity();
+  Vec3 w_WB = Vec3::Zero(), dw_WB = Vec3::Zero();  ///< angular velocity / acceleration, world
+  std::array<Vec3, kFeet> foot{}, foot_vel{}, foot_acc{};  ///< swing-foot contact points
+};
+
+/// The tasks for the gait's targets: the base origin is placed so that the COM lands on the
+/// gait's COM target (xy), with com_offset = p_COM - p_WB of this tick taken as constant;
+/// z is the gait's base height; the torso is level with the gait's heading.
+Targets make_targets(const GaitTargets& g, const Vec3& com_offset) noexcept;
+
+class WholeBodyController {
+ public:
+  /// Throws std::invalid_argument if the model is not a 4 x 3-joint floating-base robot
+  /// with the named frames. Not real-time safe.
+  WholeBodyController(dynamics::Model model, const ControllerSettings& settings);
+
+  ControllerSettings& settings() noexcept { return s_; }
+  const ControllerSettings& settings() const noexcept { return s_; }
+  const dynamics::Model& model() const noexcept { return model_; }
+
+  /// q = [p_WB, quat (w, x, y, z), 12 joints], v = [v_B, w_B (base frame), 12 rates].
+  /// Computes the dynamics terms and every foot's contact point, Jacobian and drift.
+  void set_state(const Eigen::Matrix<double, 19, 1>& q, const Vec18& v) noexcept;
+  /// Projection and impedance: P, Mc and tau_m for the targets (needs set_state).
+  /// Returns false if the contact Jacobian is rank deficient.
+  bool compute_motion_torque(const Targets& targets) noexcept;
+  /// The QP on the motion torque of compute_motion_torque.
+  const ContactQpResult& solve_qp() noexcept;
+  /// All three. Returns false if no torque could be computed (keep the previous/safe one).
+  bool update(const Eigen::Matrix<double, 19, 1>& q, const Vec18& v, const Targets& targets,
+              double dt) noexcept;
+
+  /// Disturbance estimate: advances the low-pass of F_hat = K_d e (eq. 26, practical form of
+  /// section 5.1.2) by dt and handles the compensation latch and ramp. Called by update.
+  void update_estimate(double dt) noexcept;
+
+  // ---- results of the last tick ----
+  const Mat18& M() const noexcept { return M_; }
+  const Vec18& h() const noexcept { return h_; }
+  const ProjectedDynamics& projection() const noexcept { return pd_; }
+  const MatK18& Jc() const noexcept { return Jc_; }
+  const VecK& Jc_drift() const noexcept { return Jc_drift_; }
+  const Mat6x18& J_base() const noexcept { return J_base_; }
+  const Vec6& base_drift() const noexcept { return base_drift_; }
+  const Mat3x18& J_foot(int f) const noexcept { return J_foot_[static_cast<std::size_t>(f)]; }
+  const Vec3& foot_drift(int f) const noexcept { return foot_drift_[static_cast<std::size_t>(f)]; }
+  const Vec3& p_foot(int f) const noexcept { return p_foot_[static_cast<std::size_t>(f)]; }
+  Vec3 v_foot(int f) const noexcept { return J_foot_[static_cast<std::size_t>(f)] * v_; }
+  const Vec3& p_WB() const noexcept { return p_WB_; }
+  const Mat3& R_WB() const noexcept { return R_WB_; }
+  const Vec3& p_com() const noexcept { return p_com_; }
+  const Vec18& tau_m() const noexcept { return tau_m_; }
+  const Vec6& torso_force() const noexcept { return F_b_; }
+  const Mat6& torso_lambda() const noexcept { return Lambda_b_; }
+  const Vec6& torso_error() const noexcept { return e_b_; }      ///< x - x_d [m; rad] world
+  const Vec6& torso_error_rate() const noexcept { return edot_b_; }
+  const Vec3& foot_error(int f) const noexcept { return e_s_[static_cast<std::size_t>(f)]; }
+  /// Estimated disturbance wrench on the torso (world): latched compensation + residual.
+  Vec6 disturbance() const noexcept { return ramp_ * F_latched_ + F_filtered_; }
+  bool compensating() const noexcept { return s_.compensation; }
+  StanceMask stance() const noexcept { return stance_; }
+  const ContactQpResult& qp_result() const noexcept { return qp_.result(); }
+  const ContactQp& qp() const noexcept { return qp_; }
+
+ private:
+  ControllerSettings s_;
+  dynamics::Model model_;
+  std::unique_ptr<dynamics::Data> data_;
+  std::unique_ptr<dynamics::WholeBodyTerms> terms_;
+  std::array<int, kFeet> foot_body_{};
+  std::array<Vec3, kFeet> sphere_B_{};  // sphere centre in the shank body frame
+  Eigen::VectorXd q_dyn_, v_dyn_;
+  Vec18 v_ = Vec18::Zero();
+  Mat18 M_ = Mat18::Identity();
+  Vec18 h_ = Vec18::Zero();
+  Mat6x18 J_base_ = Mat6x18::Zero();
+  Vec6 base_drift_ = Vec6::Zero();
+  std::array<Mat3x18, kFeet> J_foot_{};
+  std::array<Vec3, kFeet> foot_drift_{}, p_foot_{};
+  Vec3 p_WB_ = Vec3::Zero(), p_com_ = Vec3::Zero();
+  Mat3 R_WB_ = Mat3::Identity();
+  StanceMask stance_ = kAllStance;
+  MatK18 Jc_, Js_;
+  VecK Jc_drift_;
+  ProjectedDynamics pd_;
+  ContactQp qp_;
+  Vec18 tau_m_ = Vec18::Zero();
+  Vec6 F_b_ = Vec6::Zero(), e_b_ = Vec6::Zero(), edot_b_ = Vec6::Zero();
+  Mat6 Lambda_b_ = Mat6::Identity();
+  std::array<Vec3, kFeet> e_s_{};
+  Vec6 F_filtered_ = Vec6::Zero(), F_latched_ = Vec6::Zero();
+  double ramp_ = 0.0;
+  bool was_compensating_ = false;
+};
+
+}  // namespace legd::impedance_qp

@@ -1,0 +1,116 @@
+#pragma once
+// Static walking (crawl) and stand: the planner that feeds the impedance tasks.
+//
+// A gait cycle of `period` seconds has four slots, one per leg in `order` (default LH, LF,
+// RH, RF). Each slot starts with a shift phase (all four feet on the ground, fraction
+// `shift_fraction` of the slot) in which the centre of mass moves, along a quintic (zero
+// velocity and acceleration at both ends), to the point of the triangle of the three feet
+// that stay down, inset by `shift_margin`, closest to the centroid of the four feet (the
+// least travel that leaves the margin); then that leg swings while the COM holds still. The planner reports the margin (distance from the COM target to the nearest
+// edge of the support polygon) and refuses to lift a leg whose triangle would leave less
+// than `min_margin`: it then holds the stance (plugin status) instead.
+//
+// Footholds: at lift-off, leg i aims for c + v_W L + R(yaw + yaw_rate L) r_i, with c the
+// centroid of the four feet, r_i the nominal foot position in the heading frame, and the
+// look-ahead L = 5/8 period, for which the feet (and so the torso) advance by exactly the
+// commanded velocity per cycle (docs/controller.md). The heading yaw integrates the
+// commanded yaw rate. Swing feet follow a quintic in the horizontal plane and in height
+// plus an apex bump 64 s^3 (1 - s)^3 step_height, so position, velocity and acceleration are
+// continuous and velocity is zero at lift-off and touch-down.
+//
+// The clock is the tick count: time = tick * tick_period. Real-time safe (update).
+
+#include "legd/impedance_qp/types.hpp"
+
+#include <array>
+#include <cstdint>
+
+namespace legd::impedance_qp {
+
+struct GaitSettings {
+  double period = 2.4;          ///< [s] one cycle (four swings)
+  double shift_fraction = 0.5;  ///< of a slot, spent shifting the COM before the swing
+  double step_height = 0.08;    ///< [m] swing apex above the straight line lift-off -> touch-down
+  double min_margin = 0.03;     ///< [m] COM to support-triangle edge before a leg may lift
+  double shift_margin = 0.04;   ///< [m] margin the COM shift aims for (>= min_margin)
+  double max_speed = 0.15;      ///< [m/s] commanded |(v_x, v_y)| is clamped to this
+  double max_yaw_rate = 0.5;    ///< [rad/s]
+  double torso_height = 0.47;   ///< [m] base origin above the mean stance-foot height
+  std::array<double, 2> foot_offset{0.46, 0.246};  ///< [m] |x|, |y| of nominal feet, heading frame
+  std::array<int, 4> order{2, 0, 3, 1};           ///< LH, LF, RH, RF (foot indices)
+};
+
+/// A quintic swing: p(s) from p0 to p1 for s in [0, 1] plus the apex bump in z.
+struct SwingTrajectory {
+  Vec3 p0 = Vec3::Zero();
+  Vec3 p1 = Vec3::Zero();
+  double height = 0.0;
+  double duration = 1.0;  ///< [s]
+  /// Position, velocity, acceleration at time t since lift-off (clamped to [0, duration]).
+  void evaluate(double t, Vec3& p, Vec3& v, Vec3& a) const noexcept;
+};
+
+/// Signed distance [m] of point c (xy) to the edges of the convex polygon through the
+/// given feet (xy), positive inside. count 3 (any order) or 4 (order LF, RF, LH, RH).
+double support_margin(const std::array<Vec3, kFeet>& feet, StanceMask stance, const Vec3& c) noexcept;
+
+struct GaitCommand {
+  bool walk = false;
+  double v_x = 0.0, v_y = 0.0;  ///< [m/s] heading frame
+  double yaw_rate = 0.0;        ///< [rad/s]
+  double height_offset = 0.0;   ///< [m]
+};
+
+enum class GaitPhase : std::int32_t { kStand = 0, kShift = 1, kSwing = 2, kHold = 3 };
+
+struct GaitTargets {
+  StanceMask stance = kAllStance;
+  GaitPhase phase = GaitPhase::kStand;
+  int swing_leg = -1;
+  Vec3 com = Vec3::Zero(), com_vel = Vec3::Zero(), com_acc = Vec3::Zero();  ///< xy; z = base height target
+  double yaw = 0.0, yaw_rate = 0.0;
+  std::array<Vec3, kFeet> foot{}, foot_vel{}, foot_acc{};  ///< swing feet (stance: foothold)
+  double margin = 0.0;  ///< [m] support margin of the COM target this tick
+};
+
+class CrawlGait {
+ public:
+  explicit CrawlGait(const GaitSettings& settings = {}) : s_(settings) {}
+  GaitSettings& settings() noexcept { return s_; }
+  const GaitSettings& settings() const noexcept { return s_; }
+
+  /// Starts standing on the feet `feet` (world) with the COM target `com` (xy) and heading
+  /// `yaw`, at time t [s].
+  void reset(double t, const std::array<Vec3, kFeet>& feet, const Vec3& com, double yaw) noexcept;
+
+  /// Advances to time t [s] with the command; feet: measured foot positions (world), used
+  /// for the feet that are in stance at a slot boundary. Returns this tick's targets.
+  const GaitTargets& update(double t, const GaitCommand& cmd, const std::array<Vec3, kFeet>& feet) noexcept;
+
+  const GaitTargets& targets() const noexcept { return out_; }
+  /// Footholds of the feet (the swing leg's lift-off point while it swings).
+  const std::array<Vec3, kFeet>& footholds() const noexcept { return feet_; }
+  /// The current (or last) swing.
+  const SwingTrajectory& swing() const noexcept { return swing_; }
+
+ private:
+  double slot_duration() const noexcept { return s_.period / 4.0; }
+  void start_slot(double t, const GaitCommand& cmd) noexcept;
+  Vec3 centroid(StanceMask m) const noexcept;
+
+  GaitSettings s_;
+  std::array<Vec3, kFeet> feet_{};  // footholds of the stance feet (world)
+  bool walking_ = false;
+  bool hold_ = false;               // refused to lift (margin)
+  int slot_ = 0;                    // index into order
+  double slot_start_ = 0.0;
+  double last_t_ = 0.0;
+  double yaw_ = 0.0;
+  Vec3 com_from_ = Vec3::Zero(), com_to_ = Vec3::Zero();
+  double shift_start_ = 0.0, shift_duration_ = 0.0;
+  SwingTrajectory swing_;
+  bool swing_planned_ = false;
+  GaitTargets out_;
+};
+
+}  // namespace legd::impedance_qp

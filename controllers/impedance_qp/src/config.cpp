@@ -1,0 +1,178 @@
+#include "legd/impedance_qp/config.hpp"
+
+#include <yaml-cpp/yaml.h>
+
+#include <cmath>
+#include <cstdio>
+#include <initializer_list>
+#include <stdexcept>
+#include <string_view>
+
+namespace legd::impedance_qp {
+namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g", v);
+  return buf;
+}
+
+class Reader {
+ public:
+  explicit Reader(std::string file) : file_(std::move(file)) {}
+
+  [[noreturn]] void fail(const YAML::Mark& mark, const std::string& key, const std::string& reason) const {
+    std::string where = file_;
+    if (!mark.is_null()) where += ":" + std::to_string(mark.line + 1) + ":" + std::to_string(mark.column + 1);
+    throw std::runtime_error(where + ": " + key + ": " + reason);
+  }
+
+  void only(const YAML::Node& map, const std::string& prefix, std::initializer_list<std::string_view> keys) const {
+    if (!map.IsMap()) fail(map.Mark(), prefix.empty() ? "(top level)" : prefix, "expected a map");
+    for (const auto& kv : map) {
+      const std::string k = kv.first.Scalar();
+      bool known = false;
+      std::string list;
+      for (std::string_view c : keys) {
+        known = known || k == c;
+        list += (list.empty() ? "" : ", ") + std::string(c);
+      }
+      if (!known) fail(kv.first.Mark(), prefix.empty() ? k : prefix + "." + k, "unknown key (known: " + list + ")");
+    }
+  }
+
+  double number(const YAML::Node& n, const std::string& key, double lo, double hi, const char* unit) const {
+    if (!n.IsScalar()) fail(n.Mark(), key, "expected a number");
+    double v = 0.0;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::BadConversion&) {
+      fail(n.Mark(), key, "expected a number, got '" + n.Scalar() + "'");
+    }
+    if (!std::isfinite(v) || v < lo || v > hi)
+      fail(n.Mark(), key, num(v) + " is out of range [" + num(lo) + ", " + num(hi) + "] " + unit);
+    return v;
+  }
+
+  void opt(const YAML::Node& map, const char* name, const std::string& prefix, double& out, double lo,
+           double hi, const char* unit) const {
+    if (const YAML::Node n = map[name]) out = number(n, prefix + "." + name, lo, hi, unit);
+  }
+
+  void opt_bool(const YAML::Node& map, const char* name, const std::string& prefix, bool& out) const {
+    if (const YAML::Node n = map[name]) {
+      try {
+        out = n.as<bool>();
+      } catch (const YAML::BadConversion&) {
+        fail(n.Mark(), prefix + "." + name, "expected true or false");
+      }
+    }
+  }
+
+  template <int N>
+  void opt_vec(const YAML::Node& map, const char* name, const std::string& prefix,
+               Eigen::Matrix<double, N, 1>& out, double lo, double hi, const char* unit) const {
+    const YAML::Node n = map[name];
+    if (!n) return;
+    const std::string key = prefix + "." + name;
+    if (!n.IsSequence() || n.size() != static_cast<std::size_t>(N))
+      fail(n.Mark(), key, "expected a list of " + std::to_string(N) + " numbers");
+    for (int i = 0; i < N; ++i)
+      out[i] = number(n[static_cast<std::size_t>(i)], key + "[" + std::to_string(i) + "]", lo, hi, unit);
+  }
+
+ private:
+  std::string file_;
+};
+
+}  // namespace
+
+PluginConfig load_config(const std::string& path) {
+  PluginConfig c;
+  if (path.empty()) return c;
+  YAML::Node root;
+  Reader r(path);
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw std::runtime_error(path + ": cannot open the file");
+  } catch (const YAML::ParserException& e) {
+    r.fail(e.mark, "(syntax)", e.msg);
+  }
+  if (root.IsNull()) return c;
+  r.only(root, "", {"torso", "swing", "contact", "qp", "compensation", "gait"});
+  ControllerSettings& s = c.controller;
+  GaitSettings& g = c.gait;
+  if (const YAML::Node n = root["torso"]) {
+    r.only(n, "torso", {"stiffness", "damping", "height"});
+    r.opt_vec<6>(n, "stiffness", "torso", s.torso_stiffness, 0.0, 1e5, "[N/m x3, Nm/rad x3]");
+    r.opt_vec<6>(n, "damping", "torso", s.torso_damping, 0.0, 1e4, "[N s/m x3, Nm s/rad x3]");
+    r.opt(n, "height", "torso", g.torso_height, 0.2, 0.7, "m");
+  }
+  if (const YAML::Node n = root["swing"]) {
+    r.only(n, "swing", {"stiffness", "damping"});
+    r.opt_vec<3>(n, "stiffness", "swing", s.swing_stiffness, 0.0, 1e4, "N/m");
+    r.opt_vec<3>(n, "damping", "swing", s.swing_damping, 0.0, 1e3, "N s/m");
+  }
+  if (const YAML::Node n = root["contact"]) {
+    r.only(n, "contact", {"mu", "normal", "min_normal_force", "inscribed_pyramid", "foot_radius",
+                          "foot_sphere_offset"});
+    r.opt(n, "mu", "contact", s.qp.mu, 0.01, 2.0, "");
+    r.opt_vec<3>(n, "normal", "contact", s.qp.normal, -1.0, 1.0, "(world, unit)");
+    if (n["normal"] && (s.qp.normal.norm() < 0.5 || s.qp.normal.z() <= 0.0))
+      r.fail(n["normal"].Mark(), "contact.normal", "must be a unit-length vector with positive z");
+    s.qp.normal.normalize();
+    r.opt(n, "min_normal_force", "contact", s.qp.min_normal_force, 0.0, 200.0, "N");
+    r.opt_bool(n, "inscribed_pyramid", "contact", s.qp.inscribed_pyramid);
+    r.opt(n, "foot_radius", "contact", s.foot_radius, 0.0, 0.1, "m");
+    r.opt(n, "foot_sphere_offset", "contact", s.foot_sphere_offset, -0.1, 0.1, "m");
+  }
+  if (const YAML::Node n = root["qp"]) {
+    r.only(n, "qp", {"regularization", "tangential_weight", "swing_null_space", "torque_limit", "lambda_damping"});
+    r.opt(n, "regularization", "qp", s.qp.regularization, 1e-9, 1.0, "");
+    r.opt(n, "tangential_weight", "qp", s.qp.tangential_weight, 0.0, 10.0, "Nm^2/N^2");
+    r.opt_bool(n, "swing_null_space", "qp", s.swing_null_space);
+    double limit = s.qp.torque_limit[0];
+    r.opt(n, "torque_limit", "qp", limit, 0.1, 200.0, "Nm");
+    s.qp.torque_limit.setConstant(limit);
+    r.opt(n, "lambda_damping", "qp", s.lambda_damping, 0.0, 0.1, "");
+  }
+  if (const YAML::Node n = root["compensation"]) {
+    r.only(n, "compensation", {"enabled", "time_constant", "ramp"});
+    r.opt_bool(n, "enabled", "compensation", s.compensation);
+    r.opt(n, "time_constant", "compensation", s.estimate_time_constant, 0.0, 10.0, "s");
+    r.opt(n, "ramp", "compensation", s.compensation_ramp, 0.0, 10.0, "s");
+  }
+  if (const YAML::Node n = root["gait"]) {
+    r.only(n, "gait", {"period", "shift_fraction", "step_height", "min_margin", "shift_margin", "max_speed",
+                       "max_yaw_rate", "foot_offset", "order"});
+    r.opt(n, "period", "gait", g.period, 0.4, 20.0, "s");
+    r.opt(n, "shift_fraction", "gait", g.shift_fraction, 0.05, 0.9, "");
+    r.opt(n, "step_height", "gait", g.step_height, 0.0, 0.25, "m");
+    r.opt(n, "min_margin", "gait", g.min_margin, 0.0, 0.2, "m");
+    r.opt(n, "shift_margin", "gait", g.shift_margin, 0.0, 0.2, "m");
+    r.opt(n, "max_speed", "gait", g.max_speed, 0.0, 1.0, "m/s");
+    r.opt(n, "max_yaw_rate", "gait", g.max_yaw_rate, 0.0, 2.0, "rad/s");
+    Eigen::Vector2d off(g.foot_offset[0], g.foot_offset[1]);
+    r.opt_vec<2>(n, "foot_offset", "gait", off, 0.05, 1.0, "m");
+    g.foot_offset = {off[0], off[1]};
+    if (const YAML::Node o = n["order"]) {
+      static constexpr const char* names[kFeet] = {"LF", "RF", "LH", "RH"};
+      if (!o.IsSequence() || o.size() != 4) r.fail(o.Mark(), "gait.order", "expected 4 legs, e.g. [LH, LF, RH, RF]");
+      unsigned seen = 0;
+      for (std::size_t i = 0; i < 4; ++i) {
+        const std::string leg = o[i].IsScalar() ? o[i].Scalar() : "";
+        int f = -1;
+        for (int k = 0; k < kFeet; ++k)
+          if (leg == names[k]) f = k;
+        if (f < 0 || (seen & (1u << f)) != 0)
+          r.fail(o[i].Mark(), "gait.order[" + std::to_string(i) + "]", "expected each of LF, RF, LH, RH once");
+        seen |= 1u << f;
+        g.order[i] = f;
+      }
+    }
+  }
+  return c;
+}
+
+}  // namespace legd::impedance_qp

@@ -1,0 +1,193 @@
+#include "legd/impedance_qp/contact_qp.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+#include <Eigen/QR>
+#include <algorithm>
+#include <bit>
+#include <cmath>
+
+namespace legd::impedance_qp {
+
+void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2) noexcept {
+  const Vec3 seed = std::abs(n.x()) < 0.9 ? Vec3::UnitX() : Vec3::UnitY();
+  t1 = (seed - seed.dot(n) * n).normalized();
+  t2 = n.cross(t1);
+}
+
+void friction_rows(double mu_edge, const Vec3& n, const Vec3& t1, const Vec3& t2, double f_min,
+                   Eigen::Matrix<double, 5, 3>& C, Eigen::Matrix<double, 5, 1>& lower) noexcept {
+  C.row(0) = n.transpose();                         // eq. (30): n . lambda >= f_min
+  C.row(1) = (mu_edge * n - t1).transpose();        // eq. (31) linearised: 4 edges
+  C.row(2) = (mu_edge * n + t1).transpose();
+  C.row(3) = (mu_edge * n - t2).transpose();
+  C.row(4) = (mu_edge * n + t2).transpose();
+  lower << f_min, 0.0, 0.0, 0.0, 0.0;
+}
+
+ContactQp::ContactQp(const ContactQpSettings& settings)
+    : settings_(settings),
+      problem_({kNj, 0, kFeet * kRowsPerFoot}),
+      solver_({kNj, 0, kFeet * kRowsPerFoot}) {
+  result_.lambda.resize(0);
+}
+
+Vec12 motion_to_joint_torque(const Mat18& P, const Vec18& x, double tolerance) noexcept {
+  // (P B)^+ = (B'P B)^+ (P B)', and (P B)' x = (P x) restricted to the joints.
+  const Mat12 Pjj = P.bottomRightCorner<kNj, kNj>();
+  Eigen::SelfAdjointEigenSolver<Mat12> eig(0.5 * (Pjj + Pjj.transpose()));
+  Vec12 inv;
+  for (int i = 0; i < kNj; ++i) {
+    const double s = eig.eigenvalues()[i];
+    inv[i] = s > tolerance ? 1.0 / s : 0.0;
+  }
+  const Vec12 Ptx = (P * x).tail<kNj>();
+  return eig.eigenvectors() * (inv.asDiagonal() * (eig.eigenvectors().transpose() * Ptx));
+}
+
+const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18& M,
+                                        const Vec18& h, StanceMask stance, const Vec18& tau_m,
+                                        const MatK18& Js) noexcept {
+  const Mat18& P = pd.P();
+  pd.contact_force_map(M, h, A_, rho_);
+
+  // Cost: eq. (37) or, with swing Jacobians, eq. (38).
+  Vec12 tau_s = Vec12::Zero();
+  Vec18 target = tau_m;  // the part of tau_m the QP tracks
+  Mat18 W = Mat18::Identity();
+  const bool null_space = Js.rows() > 0;
+  if (null_space) {
+    MatKK JJt(Js.rows(), Js.rows());
+    JJt.noalias() = Js * Js.transpose();
+    Eigen::LLT<MatKK> llt(JJt);
+    MatK18 Jpinv_t(Js.rows(), kNv);
+    Jpinv_t = llt.solve(Js);                      // (Js')^+
+    W.noalias() -= Js.transpose() * Jpinv_t;      // N_s = I - Js^+ Js
+    const Vec18 swing_part = tau_m - W * tau_m;   // (I - N_s) tau_m
+    tau_s = motion_to_joint_torque(P, swing_part);  // eq. (39) via eq. (24)
+    target = W * tau_m;
+  }
+  // 1/2 |W (P B tau - tau_m)|^2 with W a symmetric projector: H = B'P W P B, g = -B'P W tau_m.
+  const Mat18 PWP = null_space ? Mat18(P * W * P) : P;
+  const Vec18 PWt = P * target;
+  problem_.H = PWP.bottomRightCorner<kNj, kNj>();
+  problem_.H.diagonal().array() += settings_.regularization;
+  problem_.g = -PWt.tail<kNj>();
+  // (epsilon regularises tau* only: tau_s is the swing command and is not traded off.)
+
+  const Vec3 n = settings_.normal.normalized();
+  Vec3 t1, t2;
+  tangent_basis(n, t1, t2);
+
+  // Internal forces: least tangential force within the null space of the tracking term.
+  const int n_stance = static_cast<int>(A_.rows()) / 3;
+  if (settings_.tangential_weight > 0.0 && n_stance > 0) {
+    Mat12 N = Mat12::Zero();
+    Vec12 tau_r = Vec12::Zero();  // the tracking solution's range part
+    const int k = static_cast<int>(A_.rows());
+    if (!null_space && k > 6) {
+      // null(P B) = {Jc_j' mu : Jc_b' mu = 0}: a QR of the k x 6 base block gives
+      // null(Jc_b'), a QR of Jc_j' times it an orthonormal basis (cheaper than an
+      // eigen-decomposition of B'P B).
+      const MatK18& Jc = pd.Jc();
+      using MatK6 = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::ColMajor, kMaxK, 6>;
+      using Mat12K = Eigen::Matrix<double, kNj, Eigen::Dynamic, Eigen::ColMajor, kNj, kMaxK>;
+      const MatK6 Jb = Jc.leftCols<6>();
+      Eigen::HouseholderQR<MatK6> qr_b(Jb);
+      MatKK Q = MatKK::Identity(k, k);
+      Q.applyOnTheLeft(qr_b.householderQ());
+      const Mat12K Z = Jc.rightCols<kNj>().transpose() * Q.rightCols(k - 6);
+      Eigen::HouseholderQR<Mat12K> qr_z(Z);
+      Mat12 Qz = Mat12::Identity();
+      Qz.applyOnTheLeft(qr_z.householderQ());
+      N.noalias() = Qz.leftCols(k - 6) * Qz.leftCols(k - 6).transpose();
+      // Range part of the regularised unconstrained minimiser (before this term).
+      Eigen::LLT<Mat12> llt(Mat12(problem_.H));
+      const Vec12 tau_eps = llt.solve(Vec12(-problem_.g));
+      tau_r = tau_eps - N * tau_eps;
+    } else {
+      const Mat12 Pjj = PWP.bottomRightCorner<kNj, kNj>();
+      Eigen::SelfAdjointEigenSolver<Mat12> eig(Pjj);
+      const double tol = 1e-8 * std::max(1.0, eig.eigenvalues().maxCoeff());
+      const Vec12 b = PWt.tail<kNj>();
+      for (int i = 0; i < kNj; ++i) {
+        const auto vi = eig.eigenvectors().col(i);
+        const double si = eig.eigenvalues()[i];
+        if (si <= tol) N.noalias() += vi * vi.transpose();
+        else tau_r += (vi.dot(b) / si) * vi;
+      }
+    }
+    Eigen::Matrix<double, 2 * kFeet, kNj> TAN = Eigen::Matrix<double, 2 * kFeet, kNj>::Zero();
+    Eigen::Matrix<double, 2 * kFeet, 1> c = Eigen::Matrix<double, 2 * kFeet, 1>::Zero();
+    Eigen::Matrix<double, 2, 3> T;
+    T.row(0) = t1.transpose();
+    T.row(1) = t2.transpose();
+    for (int i = 0; i < n_stance; ++i) {
+      const auto Ai = A_.middleRows<3>(3 * i);
+      TAN.middleRows<2>(2 * i).noalias() = T * (Ai * N);
+      c.segment<2>(2 * i) = T * (Ai * (tau_r + tau_s) + rho_.segment<3>(3 * i));
+    }
+    const double w = settings_.tangential_weight;
+    problem_.H.noalias() += w * (TAN.transpose() * TAN);
+    problem_.g.noalias() += w * (TAN.transpose() * c);
+  }
+
+  // Friction pyramid and unilateral rows on the final tau = tau* + tau_s.
+  const double mu_edge = settings_.inscribed_pyramid ? settings_.mu / std::sqrt(2.0) : settings_.mu;
+  Eigen::Matrix<double, 5, 3> C;
+  Eigen::Matrix<double, 5, 1> lower;
+  friction_rows(mu_edge, n, t1, t2, settings_.min_normal_force, C, lower);
+  int slot = 0;
+  for (int f = 0; f < kFeet; ++f) {
+    const int r0 = kRowsPerFoot * f;
+    if (!in_stance(stance, f)) {
+      problem_.A_in.middleRows(r0, kRowsPerFoot).setZero();
+      problem_.lb_in.segment<kRowsPerFoot>(r0).setConstant(-qp::kInf);
+      problem_.ub_in.segment<kRowsPerFoot>(r0).setConstant(qp::kInf);
+      continue;
+    }
+    const auto Af = A_.middleRows<3>(3 * slot);
+    const Vec3 lambda0 = rho_.segment<3>(3 * slot) + Af * tau_s;
+    problem_.A_in.middleRows<kRowsPerFoot>(r0).noalias() = C * Af;
+    problem_.lb_in.segment<kRowsPerFoot>(r0) = lower - C * lambda0;
+    problem_.ub_in.segment<kRowsPerFoot>(r0).setConstant(qp::kInf);
+    ++slot;
+  }
+  problem_.lb = -settings_.torque_limit - tau_s;
+  problem_.ub = settings_.torque_limit - tau_s;
+
+  if (stance != last_stance_) solver_.reset_warm_start();
+  last_stance_ = stance;
+  ContactQpResult& r = result_;
+  r.status = solver_.solve(problem_, qp::Start::kWarm);
+  r.iterations = solver_.iterations();
+  r.active_bits = 0;
+  r.active_count = 0;
+  r.fallback = r.status != qp::Status::kOptimal;
+  Vec12 tau_star;
+  if (!r.fallback) {
+    tau_star = solver_.x();
+    for (int i = 0; i < solver_.num_active(); ++i) {
+      const qp::ActiveConstraint a = solver_.active(i);
+      const int bit = a.kind == qp::ConstraintKind::kBound ? 20 + a.index : a.index;
+      if (bit >= 0 && bit < 64) r.active_bits |= std::uint64_t{1} << bit;
+    }
+    r.active_count = std::popcount(r.active_bits);
+  } else {
+    // The pre-QP controller (unconstrained minimiser, clamped): sound if not optimal.
+    Eigen::LLT<Mat12> llt(Mat12(problem_.H));
+    tau_star = llt.solve(Vec12(-problem_.g));
+    tau_star = tau_star.cwiseMax(problem_.lb).cwiseMin(problem_.ub);
+  }
+  r.tau = tau_star + tau_s;
+  r.lambda.resize(A_.rows());
+  r.lambda.noalias() = A_ * r.tau;
+  r.lambda += rho_;
+  Vec18 Btau = Vec18::Zero();
+  Btau.tail<kNj>() = r.tau;
+  const Vec18 residual = W * (P * Btau - tau_m);
+  r.cost = 0.5 * residual.squaredNorm();
+  return r;
+}
+
+}  // namespace legd::impedance_qp

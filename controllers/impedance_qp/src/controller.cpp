@@ -1,0 +1,173 @@
+#include "legd/impedance_qp/controller.hpp"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "legd/dynamics/jacobians.hpp"
+#include "legd/impedance_qp/impedance.hpp"
+
+namespace legd::impedance_qp {
+
+Targets make_targets(const GaitTargets& g, const Vec3& com_offset) noexcept {
+  Targets t;
+  t.stance = g.stance;
+  t.p_WB = Vec3(g.com.x() - com_offset.x(), g.com.y() - com_offset.y(), g.com.z());
+  t.v_WB = g.com_vel;
+  t.a_WB = g.com_acc;
+  t.R_WB = Eigen::AngleAxisd(g.yaw, Vec3::UnitZ()).toRotationMatrix();
+  t.w_WB = Vec3(0.0, 0.0, g.yaw_rate);
+  t.foot = g.foot;
+  t.foot_vel = g.foot_vel;
+  t.foot_acc = g.foot_acc;
+  return t;
+}
+
+WholeBodyController::WholeBodyController(dynamics::Model model, const ControllerSettings& settings)
+    : s_(settings), model_(std::move(model)), qp_(settings.qp) {
+  if (!model_.floating_base || model_.nv != kNv || model_.nq != kNv + 1) {
+    throw std::invalid_argument("impedance_qp: the model must have a floating base and 12 joints (nv 18), got nv " +
+                                std::to_string(model_.nv));
+  }
+  for (int f = 0; f < kFeet; ++f) {
+    const std::size_t i = static_cast<std::size_t>(f);
+    const int id = model_.frame_id(s_.foot_frames[i]);  // throws with the name
+    const dynamics::Frame& fr = model_.frames[static_cast<std::size_t>(id)];
+    if (fr.body < 0) throw std::invalid_argument("impedance_qp: foot frame " + fr.name + " is not on a moving body");
+    foot_body_[i] = fr.body;
+    sphere_B_[i] = fr.p_BF + fr.R_BF * Vec3(0.0, 0.0, s_.foot_sphere_offset);
+  }
+  data_ = std::make_unique<dynamics::Data>(model_);
+  terms_ = std::make_unique<dynamics::WholeBodyTerms>(model_, std::vector<int>{},
+                                                      model_.frame_id(s_.base_frame));
+  q_dyn_ = Eigen::VectorXd::Zero(model_.nq);
+  v_dyn_ = Eigen::VectorXd::Zero(model_.nv);
+  Jc_.resize(0, kNv);
+  Js_.resize(0, kNv);
+  Jc_drift_.resize(0);
+  for (auto& J : J_foot_) J.setZero();
+  for (auto& e : e_s_) e.setZero();
+}
+
+void WholeBodyController::set_state(const Eigen::Matrix<double, 19, 1>& q, const Vec18& v) noexcept {
+  q_dyn_ = q;
+  v_dyn_ = v;
+  v_ = v;
+  dynamics::compute_whole_body_terms(model_, *data_, q_dyn_, v_dyn_, *terms_);
+  M_ = data_->M;
+  h_ = data_->h;
+  J_base_ = terms_->J_base;
+  base_drift_ = terms_->drift_base;
+  R_WB_ = data_->R_WB[0];
+  p_WB_ = data_->p_WB[0];
+  const Vec3 n = s_.qp.normal.normalized();
+  for (int f = 0; f < kFeet; ++f) {
+    const std::size_t i = static_cast<std::size_t>(f);
+    const std::size_t b = static_cast<std::size_t>(foot_body_[i]);
+    // Contact point: lowest point of the foot sphere along -n, as a point of the shank.
+    const Vec3 centre_W = data_->p_WB[b] + data_->R_WB[b] * sphere_B_[i];
+    p_foot_[i] = centre_W - s_.foot_radius * n;
+    const Vec3 p_BP = data_->R_WB[b].transpose() * (p_foot_[i] - data_->p_WB[b]);
+    dynamics::point_jacobian(model_, *data_, foot_body_[i], p_BP, J_foot_[i]);
+    foot_drift_[i] = dynamics::point_drift(model_, *data_, foot_body_[i], p_BP);
+  }
+  Vec3 c = Vec3::Zero();
+  for (int b = 0; b < model_.nbodies; ++b) {
+    const std::size_t k = static_cast<std::size_t>(b);
+    c += model_.mass[k] * (data_->p_WB[k] + data_->R_WB[k] * model_.com[k]);
+  }
+  p_com_ = c / model_.total_mass;
+}
+
+bool WholeBodyController::compute_motion_torque(const Targets& t) noexcept {
+  stance_ = t.stance;
+  int k = 0, ks = 0;
+  for (int f = 0; f < kFeet; ++f) k += in_stance(stance_, f) ? 3 : 0;
+  ks = s_.swing_null_space ? 3 * kFeet - k : 0;
+  Jc_.resize(k, kNv);
+  Jc_drift_.resize(k);
+  Js_.resize(ks, kNv);
+  int r = 0, rs = 0;
+  for (int f = 0; f < kFeet; ++f) {
+    const std::size_t i = static_cast<std::size_t>(f);
+    if (in_stance(stance_, f)) {
+      Jc_.middleRows<3>(r) = J_foot_[i];
+      Jc_drift_.segment<3>(r) = foot_drift_[i];
+      r += 3;
+    } else if (ks > 0) {
+      Js_.middleRows<3>(rs) = J_foot_[i];
+      rs += 3;
+    }
+  }
+  if (!pd_.compute(M_, Jc_, Jc_drift_)) return false;
+  const Mat18& P = pd_.P();
+  // Shared by every task's h_c: y = Mc^-1 (P h - Pdot qdot), eq. (15).
+  const Vec18 y = pd_.solve_Mc(Vec18(P * h_ - pd_.Pdot_v()));
+
+  // Torso (eq. 18), errors e = x - x_d, orientation on SO(3).
+  const Vec6 twist = J_base_ * v_;  // [d/dt p_WB; w_WB] world
+  e_b_.head<3>() = p_WB_ - t.p_WB;
+  e_b_.tail<3>() = orientation_error(R_WB_, t.R_WB);
+  edot_b_.head<3>() = twist.head<3>() - t.v_WB;
+  edot_b_.tail<3>() = twist.tail<3>() - t.w_WB;
+  Vec6 xdd;
+  xdd << t.a_WB, t.dw_WB;
+  F_b_ = impedance_force<6>(J_base_, base_drift_, pd_.Mc_inv_P(), y, e_b_, edot_b_, xdd,
+                            s_.torso_stiffness, s_.torso_damping, s_.lambda_damping, Lambda_b_);
+  F_b_ -= ramp_ * F_latched_;  // eq. (29), sign for e = x - x_d (docs/controller.md)
+  Vec18 tau = J_base_.transpose() * F_b_;
+
+  // Swing feet (eq. 18 with the 3 x 18 point Jacobian), summed as in eq. (25).
+  for (int f = 0; f < kFeet; ++f) {
+    const std::size_t i = static_cast<std::size_t>(f);
+    if (in_stance(stance_, f)) {
+      e_s_[i].setZero();
+      continue;
+    }
+    e_s_[i] = p_foot_[i] - t.foot[i];
+    const Vec3 edot = J_foot_[i] * v_ - t.foot_vel[i];
+    Mat3 Lambda_s;
+    const Vec3 F_s = impedance_force<3>(J_foot_[i], foot_drift_[i], pd_.Mc_inv_P(), y, e_s_[i],
+                                        edot, t.foot_acc[i], s_.swing_stiffness,
+                                        s_.swing_damping, s_.lambda_damping, Lambda_s);
+    tau.noalias() += J_foot_[i].transpose() * F_s;
+  }
+  tau_m_.noalias() = P * tau;  // motion-space torque; eq. (25) = (P B)^+ of it
+  return true;
+}
+
+const ContactQpResult& WholeBodyController::solve_qp() noexcept {
+  qp_.settings() = s_.qp;
+  return qp_.solve(pd_, M_, h_, stance_, tau_m_, Js_);
+}
+
+void WholeBodyController::update_estimate(double dt) noexcept {
+  // eq. (26), practical form (section 5.1.2): F_hat = K_d e (e = x - x_d), low-passed. It
+  // estimates the wrench on the torso that the model does not explain (world).
+  const Vec6 live = s_.torso_stiffness.cwiseProduct(e_b_);
+  const double a = s_.estimate_time_constant > 0.0 ? std::min(1.0, dt / s_.estimate_time_constant) : 1.0;
+  F_filtered_ += a * (live - F_filtered_);
+  if (s_.compensation && !was_compensating_) {
+    F_latched_ = F_filtered_;  // eq. (29): F_hat computed once when compensation switches on
+    ramp_ = 0.0;
+  }
+  if (s_.compensation) {
+    ramp_ = s_.compensation_ramp > 0.0 ? std::min(1.0, ramp_ + dt / s_.compensation_ramp) : 1.0;
+  } else {
+    F_latched_.setZero();
+    ramp_ = 0.0;
+  }
+  was_compensating_ = s_.compensation;
+}
+
+bool WholeBodyController::update(const Eigen::Matrix<double, 19, 1>& q, const Vec18& v,
+                                 const Targets& targets, double dt) noexcept {
+  set_state(q, v);
+  if (!compute_motion_torque(targets)) return false;
+  update_estimate(dt);
+  solve_qp();
+  return true;
+}
+
+}  // namespace legd::impedance_qp

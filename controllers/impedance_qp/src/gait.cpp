@@ -1,0 +1,263 @@
+#include "legd/impedance_qp/gait.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace legd::impedance_qp {
+namespace {
+
+// Quintic time scaling sigma(s), zero velocity and acceleration at s = 0 and 1.
+void quintic(double s, double& p, double& dp, double& ddp) noexcept {
+  const double s2 = s * s, s3 = s2 * s;
+  p = s3 * (10.0 - 15.0 * s + 6.0 * s2);
+  dp = 30.0 * s2 * (1.0 - 2.0 * s + s2);
+  ddp = 60.0 * s * (1.0 - 3.0 * s + 2.0 * s2);
+}
+
+double cross2(const Vec3& a, const Vec3& b) noexcept { return a.x() * b.y() - a.y() * b.x(); }
+
+Vec3 rotate_z(double yaw, const Vec3& v) noexcept {
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return {c * v.x() - s * v.y(), s * v.x() + c * v.y(), v.z()};
+}
+
+// Closest point to c (xy) of the segment [a, b].
+Vec3 closest_on_segment(const Vec3& a, const Vec3& b, const Vec3& c) noexcept {
+  const Vec3 ab(b.x() - a.x(), b.y() - a.y(), 0.0);
+  const double l2 = ab.squaredNorm();
+  const double s = l2 > 0.0 ? std::clamp((c - a).head<2>().dot(ab.head<2>()) / l2, 0.0, 1.0) : 0.0;
+  return Vec3(a.x() + s * ab.x(), a.y() + s * ab.y(), 0.0);
+}
+
+// The point of the triangle (a, b, c) inset by `margin` (the triangle shrunk about its
+// incentre so that every edge moves inward by margin) closest to p, in xy. If the inradius
+// is smaller than the margin, the incentre.
+Vec3 project_on_inset_triangle(const Vec3& a, const Vec3& b, const Vec3& c, double margin,
+                               const Vec3& p) noexcept {
+  const double la = std::hypot(b.x() - c.x(), b.y() - c.y());
+  const double lb = std::hypot(c.x() - a.x(), c.y() - a.y());
+  const double lc = std::hypot(a.x() - b.x(), a.y() - b.y());
+  const double perimeter = la + lb + lc;
+  const double area = 0.5 * std::abs(cross2(b - a, c - a));
+  if (perimeter < 1e-9) return Vec3(a.x(), a.y(), 0.0);
+  Vec3 I = (la * a + lb * b + lc * c) / perimeter;
+  I.z() = 0.0;
+  const double r = 2.0 * area / perimeter;
+  if (r <= margin) return I;
+  const double k = (r - margin) / r;
+  const Vec3 A = I + k * (Vec3(a.x(), a.y(), 0.0) - I);
+  const Vec3 B = I + k * (Vec3(b.x(), b.y(), 0.0) - I);
+  const Vec3 C = I + k * (Vec3(c.x(), c.y(), 0.0) - I);
+  const Vec3 q(p.x(), p.y(), 0.0);
+  const double s0 = cross2(B - A, q - A), s1 = cross2(C - B, q - B), s2 = cross2(A - C, q - C);
+  if ((s0 >= 0 && s1 >= 0 && s2 >= 0) || (s0 <= 0 && s1 <= 0 && s2 <= 0)) return q;
+  Vec3 best = closest_on_segment(A, B, q);
+  for (const Vec3& cand : {closest_on_segment(B, C, q), closest_on_segment(C, A, q)})
+    if ((cand - q).squaredNorm() < (best - q).squaredNorm()) best = cand;
+  return best;
+}
+
+}  // namespace
+
+void SwingTrajectory::evaluate(double t, Vec3& p, Vec3& v, Vec3& a) const noexcept {
+  const double T = duration > 1e-6 ? duration : 1e-6;
+  const double s = std::clamp(t / T, 0.0, 1.0);
+  double sg, dsg, ddsg;
+  quintic(s, sg, dsg, ddsg);
+  const Vec3 d = p1 - p0;
+  p = p0 + sg * d;
+  v = (dsg / T) * d;
+  a = (ddsg / (T * T)) * d;
+  // Apex bump b(s) = 64 s^3 (1 - s)^3: b(1/2) = 1, b and b' vanish at both ends.
+  const double u = 1.0 - s;
+  const double b = 64.0 * s * s * s * u * u * u;
+  const double db = 192.0 * s * s * u * u * (1.0 - 2.0 * s);
+  const double ddb = 384.0 * s * u * ((1.0 - 2.0 * s) * (1.0 - 2.0 * s) - s * u);
+  p.z() += height * b;
+  v.z() += height * db / T;
+  a.z() += height * ddb / (T * T);
+}
+
+double support_margin(const std::array<Vec3, kFeet>& feet, StanceMask stance, const Vec3& c) noexcept {
+  // Cyclic order around the body: LF, LH, RH, RF (counter-clockwise seen from above).
+  constexpr std::array<int, 4> ring{0, 2, 3, 1};
+  std::array<Vec3, 4> poly{};
+  int n = 0;
+  for (int f : ring)
+    if (in_stance(stance, f)) poly[static_cast<std::size_t>(n++)] = feet[static_cast<std::size_t>(f)];
+  if (n < 3) return -1e9;
+  double area = 0.0;
+  for (int i = 0; i < n; ++i) area += cross2(poly[static_cast<std::size_t>(i)], poly[static_cast<std::size_t>((i + 1) % n)]);
+  const double sign = area >= 0.0 ? 1.0 : -1.0;
+  double margin = 1e9;
+  for (int i = 0; i < n; ++i) {
+    const Vec3& p = poly[static_cast<std::size_t>(i)];
+    const Vec3& q = poly[static_cast<std::size_t>((i + 1) % n)];
+    const Vec3 e = q - p;
+    const double len = std::hypot(e.x(), e.y());
+    if (len < 1e-9) continue;
+    margin = std::min(margin, sign * cross2(e, c - p) / len);
+  }
+  return margin;
+}
+
+Vec3 CrawlGait::centroid(StanceMask m) const noexcept {
+  Vec3 c = Vec3::Zero();
+  int n = 0;
+  for (int f = 0; f < kFeet; ++f)
+    if (in_stance(m, f)) {
+      c += feet_[static_cast<std::size_t>(f)];
+      ++n;
+    }
+  return n > 0 ? Vec3(c / n) : c;
+}
+
+void CrawlGait::reset(double t, const std::array<Vec3, kFeet>& feet, const Vec3& com, double yaw) noexcept {
+  feet_ = feet;
+  walking_ = false;
+  hold_ = false;
+  slot_ = 0;
+  slot_start_ = t;
+  last_t_ = t;
+  yaw_ = yaw;
+  com_from_ = Vec3(com.x(), com.y(), 0.0);
+  com_to_ = centroid(kAllStance);
+  com_to_.z() = 0.0;
+  shift_start_ = t;
+  shift_duration_ = slot_duration();
+  swing_planned_ = false;
+  out_ = GaitTargets{};
+  out_.com = Vec3(com.x(), com.y(), com.z());  // z: the base height target starts where it is
+  out_.yaw = yaw;
+  for (int f = 0; f < kFeet; ++f) out_.foot[static_cast<std::size_t>(f)] = feet[static_cast<std::size_t>(f)];
+}
+
+void CrawlGait::start_slot(double t, const GaitCommand& /*cmd*/) noexcept {
+  slot_start_ = t;
+  const int leg = s_.order[static_cast<std::size_t>(slot_)];
+  const StanceMask tri = kAllStance & ~(1u << leg);
+  com_from_ = Vec3(out_.com.x(), out_.com.y(), 0.0);
+  // Target: the point of the support triangle, inset by shift_margin, closest to the
+  // centroid of the four feet (the least COM travel that leaves the margin).
+  std::array<Vec3, 3> v{};
+  int n = 0;
+  for (int f = 0; f < kFeet; ++f)
+    if (f != leg) v[static_cast<std::size_t>(n++)] = feet_[static_cast<std::size_t>(f)];
+  com_to_ = project_on_inset_triangle(v[0], v[1], v[2], std::max(s_.shift_margin, s_.min_margin),
+                                      centroid(kAllStance));
+  hold_ = support_margin(feet_, tri, com_to_) < s_.min_margin - 1e-9;
+  shift_start_ = t;
+  shift_duration_ = s_.shift_fraction * slot_duration();
+  swing_planned_ = false;
+}
+
+const GaitTargets& CrawlGait::update(double t, const GaitCommand& cmd_in,
+                                     const std::array<Vec3, kFeet>& feet) noexcept {
+  const double dt = std::max(0.0, t - last_t_);
+  last_t_ = t;
+  GaitCommand cmd = cmd_in;
+  const double speed = std::hypot(cmd.v_x, cmd.v_y);
+  if (speed > s_.max_speed) {
+    cmd.v_x *= s_.max_speed / speed;
+    cmd.v_y *= s_.max_speed / speed;
+  }
+  cmd.yaw_rate = std::clamp(cmd.yaw_rate, -s_.max_yaw_rate, s_.max_yaw_rate);
+
+  if (walking_) {
+    if (t - slot_start_ >= slot_duration()) {
+      // Touch-down of this slot's leg; the next slot starts from the measured stance.
+      slot_ = (slot_ + 1) % 4;
+      feet_ = feet;
+      if (cmd.walk) {
+        start_slot(t, cmd);
+      } else {
+        walking_ = false;
+        com_from_ = Vec3(out_.com.x(), out_.com.y(), 0.0);
+        com_to_ = centroid(kAllStance);
+        com_to_.z() = 0.0;
+        shift_start_ = t;
+        shift_duration_ = s_.shift_fraction * slot_duration();
+      }
+    }
+  } else if (cmd.walk) {
+    feet_ = feet;
+    walking_ = true;
+    start_slot(t, cmd);
+  }
+
+  if (walking_) yaw_ += cmd.yaw_rate * dt;
+  GaitTargets& o = out_;
+  o.stance = kAllStance;
+  o.swing_leg = -1;
+  o.yaw = yaw_;
+  o.yaw_rate = walking_ ? cmd.yaw_rate : 0.0;
+  for (int f = 0; f < kFeet; ++f) {
+    o.foot[static_cast<std::size_t>(f)] = feet_[static_cast<std::size_t>(f)];
+    o.foot_vel[static_cast<std::size_t>(f)].setZero();
+    o.foot_acc[static_cast<std::size_t>(f)].setZero();
+  }
+
+  // COM: quintic from com_from_ to com_to_ over the shift, then hold.
+  double sg = 1.0, dsg = 0.0, ddsg = 0.0;
+  if (shift_duration_ > 1e-6) {
+    quintic(std::clamp((t - shift_start_) / shift_duration_, 0.0, 1.0), sg, dsg, ddsg);
+  }
+  const Vec3 d = com_to_ - com_from_;
+  const double T = std::max(shift_duration_, 1e-6);
+  const double z = o.com.z();
+  o.com = com_from_ + sg * d;
+  o.com_vel = (dsg / T) * d;
+  o.com_acc = (ddsg / (T * T)) * d;
+
+  // Base height: rate-limited (0.1 m/s) toward mean stance-foot height + nominal + offset.
+  double ground = 0.0;
+  for (int f = 0; f < kFeet; ++f) ground += feet_[static_cast<std::size_t>(f)].z();
+  ground /= kFeet;
+  const double z_goal = ground + s_.torso_height + cmd.height_offset;
+  const double step = 0.1 * dt;
+  const double z_new = z + std::clamp(z_goal - z, -step, step);
+  o.com.z() = z_new;
+  o.com_vel.z() = dt > 0.0 ? (z_new - z) / dt : 0.0;
+  o.com_acc.z() = 0.0;
+
+  if (!walking_) {
+    o.phase = GaitPhase::kStand;
+    o.margin = support_margin(feet_, kAllStance, o.com);
+    return o;
+  }
+  const int leg = s_.order[static_cast<std::size_t>(slot_)];
+  const double shift_time = s_.shift_fraction * slot_duration();
+  const double local = t - slot_start_;
+  if (hold_ || local < shift_time) {
+    o.phase = hold_ ? GaitPhase::kHold : GaitPhase::kShift;
+    o.margin = support_margin(feet_, kAllStance, o.com);
+    return o;
+  }
+  if (!swing_planned_) {
+    // Lift-off: foothold c + v_W L + R(yaw + yaw_rate L) r_leg, L = 5/8 period.
+    const double L = 0.625 * s_.period;
+    Vec3 c = centroid(kAllStance);
+    const Vec3 v_W = rotate_z(yaw_, Vec3(cmd.v_x, cmd.v_y, 0.0));
+    const double sx = (leg == 0 || leg == 1) ? 1.0 : -1.0;  // LF, RF front
+    const double sy = (leg == 0 || leg == 2) ? 1.0 : -1.0;  // LF, LH left
+    const Vec3 r(sx * s_.foot_offset[0], sy * s_.foot_offset[1], 0.0);
+    Vec3 p1 = c + L * v_W + rotate_z(yaw_ + cmd.yaw_rate * L, r);
+    p1.z() = feet_[static_cast<std::size_t>(leg)].z();
+    swing_.p0 = feet_[static_cast<std::size_t>(leg)];
+    swing_.p1 = p1;
+    swing_.height = s_.step_height;
+    swing_.duration = slot_duration() - shift_time;
+    swing_planned_ = true;
+  }
+  o.phase = GaitPhase::kSwing;
+  o.swing_leg = leg;
+  o.stance = kAllStance & ~(1u << leg);
+  const std::size_t l = static_cast<std::size_t>(leg);
+  swing_.evaluate(local - shift_time, o.foot[l], o.foot_vel[l], o.foot_acc[l]);
+  o.margin = support_margin(feet_, o.stance, o.com);
+  // At the end of the swing the planned foothold becomes the leg's stance position.
+  if (local - shift_time >= swing_.duration - 1e-9) feet_[l] = swing_.p1;
+  return o;
+}
+
+}  // namespace legd::impedance_qp

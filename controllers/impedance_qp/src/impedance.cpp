@@ -1,0 +1,77 @@
+#include "legd/impedance_qp/impedance.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+
+namespace legd::impedance_qp {
+
+template <int N>
+Eigen::Matrix<double, N, N> robust_inverse(const Eigen::Matrix<double, N, N>& A,
+                                           double relative_damping) noexcept {
+  using MatN = Eigen::Matrix<double, N, N>;
+  Eigen::SelfAdjointEigenSolver<MatN> eig(A);
+  const auto& s = eig.eigenvalues();
+  const double s_max = std::max(s.cwiseAbs().maxCoeff(), 1e-300);
+  const double delta = relative_damping * s_max;
+  Eigen::Matrix<double, N, 1> inv;
+  for (int i = 0; i < N; ++i) {
+    const double si = std::max(s[i], 0.0);  // PSD: round-off negatives count as zero
+    inv[i] = si / (si * si + delta * delta);
+  }
+  const MatN& U = eig.eigenvectors();
+  MatN out = U * inv.asDiagonal() * U.transpose();
+  return 0.5 * (out + out.transpose());
+}
+
+Vec3 rotation_log(const Mat3& R) noexcept {
+  const double c = std::clamp(0.5 * (R.trace() - 1.0), -1.0, 1.0);
+  const double angle = std::acos(c);
+  const Vec3 w(R(2, 1) - R(1, 2), R(0, 2) - R(2, 0), R(1, 0) - R(0, 1));  // 2 sin(a) axis
+  if (angle < 1e-6) return 0.5 * w;                                       // small angle
+  if (angle < 3.14159265358979 - 1e-4) return angle / (2.0 * std::sin(angle)) * w;
+  // Near pi: axis from the symmetric part, R + R' = 2 cos(a) 1 + 2 (1 - cos(a)) u u'.
+  const Mat3 S = 0.5 * (R + R.transpose()) - c * Mat3::Identity();
+  int i = 0;
+  S.diagonal().maxCoeff(&i);
+  Vec3 u = S.col(i) / std::sqrt(std::max(S(i, i), 1e-300));
+  if (u.dot(w) < 0.0) u = -u;
+  return angle * u.normalized();
+}
+
+template <int M>
+Eigen::Matrix<double, M, 1> impedance_force(const Eigen::Matrix<double, M, kNv>& J,
+                                            const Eigen::Matrix<double, M, 1>& Jdot_v,
+                                            const Mat18& Mc_inv_P, const Vec18& y,
+                                            const Eigen::Matrix<double, M, 1>& e,
+                                            const Eigen::Matrix<double, M, 1>& edot,
+                                            const Eigen::Matrix<double, M, 1>& xdd_d,
+                                            const Eigen::Matrix<double, M, 1>& K,
+                                            const Eigen::Matrix<double, M, 1>& D,
+                                            double relative_damping,
+                                            Eigen::Matrix<double, M, M>& Lambda_c) noexcept {
+  using MatM = Eigen::Matrix<double, M, M>;
+  using VecM = Eigen::Matrix<double, M, 1>;
+  const Eigen::Matrix<double, M, kNv> JMP = J * Mc_inv_P;
+  const MatM inv_Lambda = JMP * J.transpose();                // Jx Mc^-1 P Jx'
+  Lambda_c = robust_inverse<M>(0.5 * (inv_Lambda + inv_Lambda.transpose()), relative_damping);
+  const VecM hc = Lambda_c * (J * y - Jdot_v);                // eq. (15)-(16)
+  VecM F = hc + Lambda_c * xdd_d;                             // eq. (18)
+  F -= D.cwiseProduct(edot) + K.cwiseProduct(e);
+  return F;
+}
+
+template Eigen::Matrix<double, 3, 3> robust_inverse<3>(const Eigen::Matrix<double, 3, 3>&, double) noexcept;
+template Eigen::Matrix<double, 6, 6> robust_inverse<6>(const Eigen::Matrix<double, 6, 6>&, double) noexcept;
+template Eigen::Matrix<double, 3, 1> impedance_force<3>(
+    const Eigen::Matrix<double, 3, kNv>&, const Eigen::Matrix<double, 3, 1>&, const Mat18&,
+    const Vec18&, const Eigen::Matrix<double, 3, 1>&, const Eigen::Matrix<double, 3, 1>&,
+    const Eigen::Matrix<double, 3, 1>&, const Eigen::Matrix<double, 3, 1>&,
+    const Eigen::Matrix<double, 3, 1>&, double, Eigen::Matrix<double, 3, 3>&) noexcept;
+template Eigen::Matrix<double, 6, 1> impedance_force<6>(
+    const Eigen::Matrix<double, 6, kNv>&, const Eigen::Matrix<double, 6, 1>&, const Mat18&,
+    const Vec18&, const Eigen::Matrix<double, 6, 1>&, const Eigen::Matrix<double, 6, 1>&,
+    const Eigen::Matrix<double, 6, 1>&, const Eigen::Matrix<double, 6, 1>&,
+    const Eigen::Matrix<double, 6, 1>&, double, Eigen::Matrix<double, 6, 6>&) noexcept;
+
+}  // namespace legd::impedance_qp

@@ -1,0 +1,144 @@
+// The plugin through the real loader: configure with the default YAML, parameters,
+// activate and update on a standing state without allocation, walk a few steps, and
+// configure errors that name the key and the reason.
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "legd/controller/loader.hpp"
+#include "legd/testing/alloc_counter.hpp"
+#include "test_util.hpp"
+
+namespace legd::impedance_qp {
+namespace {
+
+using namespace legd::controller;
+
+const char* const kPlugin = LEGD_TEST_PLUGIN_IMPEDANCE_QP;
+
+legd_robot_info info() {
+  const std::vector<std::string> names = {"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA", "RF_HFE", "RF_KFE",
+                                          "LH_HAA", "LH_HFE", "LH_KFE", "RH_HAA", "RH_HFE", "RH_KFE"};
+  const std::vector<double> torque(12, 40.0), velocity(12, 15.0), lower(12, -9.42), upper(12, 9.42);
+  return make_robot_info(legd::testing::source_path("config/robot/anymal_b.urdf"), names, torque, velocity,
+                         lower, upper, 0.0025);
+}
+
+std::filesystem::path default_yaml() { return legd::testing::source_path("controllers/impedance_qp/impedance_qp.yaml"); }
+
+/// Standing at the nominal stance with the feet on z = 0.
+legd_robot_state standing() {
+  WholeBodyController c(test::anymal(), ControllerSettings{});
+  test::Vec19 q = test::stance_q(0.5);
+  c.set_state(q, Vec18::Zero());
+  double z = 0.0;
+  for (int f = 0; f < kFeet; ++f) z += c.p_foot(f).z() / kFeet;
+  legd_robot_state s;
+  std::memset(&s, 0, sizeof(s));
+  s.tick = 100;
+  s.period = 0.0025;
+  s.joint_count = 12;
+  for (int i = 0; i < 12; ++i) {
+    s.q[i] = test::kStance[static_cast<std::size_t>(i)];
+    s.joint_valid[i] = 1;
+  }
+  s.base.p_WB[2] = 0.5 - z;
+  s.base.q_WB[0] = 1.0;
+  s.base.valid = 1;
+  s.imu.q_WI[0] = 1.0;
+  s.imu.valid = 1;
+  s.command.mode = LEGD_MODE_STAND;
+  return s;
+}
+
+TEST(Plugin, ConfiguresDeclaresParametersAndStandsWithoutAllocating) {
+  auto c = make_controller(kPlugin, default_yaml(), info());
+  ASSERT_NE(c, nullptr);
+  EXPECT_GE(c->params().size(), 20u);
+  for (const char* name : {"torso.kp_z", "torso.kd_z", "contact.mu", "compensation.enabled", "gait.step_height",
+                           "gait.period", "swing.kp"})
+    EXPECT_TRUE(c->find_param(name).has_value()) << name;
+  const std::uint32_t kpz = *c->find_param("torso.kp_z");
+  double v = 0.0;
+  ASSERT_EQ(c->get_param(kpz, v), LEGD_STATUS_OK);
+  EXPECT_EQ(v, 1000.0) << "Table 3 default";
+  const std::uint32_t comp = *c->find_param("compensation.enabled");
+
+  legd_robot_state s = standing();
+  legd_controller_output out;
+  std::size_t allocations = 0;
+  int failures = 0;
+  {
+    legd::testing::AllocationCounter counter;
+    failures += c->activate(s) != LEGD_STATUS_OK;
+    for (int i = 0; i < 2000; ++i) {
+      ++s.tick;
+      if (i == 1000) failures += c->set_param(comp, 1.0) != LEGD_STATUS_OK;
+      failures += c->update(s, out) != LEGD_STATUS_OK;
+    }
+    allocations = counter.allocations();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(failures, 0);
+  EXPECT_EQ(out.status.qp_status, LEGD_QP_OPTIMAL);
+  EXPECT_EQ(out.status.compensation_enabled, 1);
+  double sum = 0.0;
+  for (int i = 0; i < 12; ++i) {
+    EXPECT_TRUE(std::isfinite(out.tau[i]));
+    EXPECT_LE(std::abs(out.tau[i]), 40.0);
+    sum += std::abs(out.tau[i]);
+  }
+  EXPECT_GT(sum, 10.0) << "standing needs torque";
+  for (int f = 0; f < 4; ++f) EXPECT_EQ(out.status.contact[f], 1);
+  EXPECT_EQ(out.status.plugin_status & 0xF, 0) << "standing";
+}
+
+TEST(Plugin, WalkCommandSwingsOneLegAtATime) {
+  auto c = make_controller(kPlugin, default_yaml(), info());
+  legd_robot_state s = standing();
+  legd_controller_output out;
+  ASSERT_EQ(c->activate(s), LEGD_STATUS_OK);
+  s.command.mode = LEGD_MODE_WALK;
+  s.command.v_x = 0.1;
+  int swing_ticks = 0;
+  for (int i = 0; i < 1000; ++i) {  // 2.5 s: more than one cycle (state frozen: kinematics only)
+    ++s.tick;
+    ASSERT_EQ(c->update(s, out), LEGD_STATUS_OK);
+    int stance = 0;
+    for (int f = 0; f < 4; ++f) stance += out.status.contact[f];
+    ASSERT_GE(stance, 3);
+    if (stance == 3) {
+      ++swing_ticks;
+      EXPECT_EQ(out.status.plugin_status & 0xF, 2);
+    }
+  }
+  EXPECT_GT(swing_ticks, 400);
+}
+
+TEST(Plugin, ConfigErrorsNameTheKeyAndTheReason) {
+  const auto dir = std::filesystem::temp_directory_path() / ("legd_iqp_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const auto path = dir / "bad.yaml";
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"contact:\n  mu: 5\n", "bad.yaml:2:7: contact.mu: 5 is out of range [0.01, 2]"},
+      {"torso:\n  stiffness: [1, 2]\n", "torso.stiffness: expected a list of 6 numbers"},
+      {"gait:\n  perod: 2\n", "gait.perod: unknown key"},
+      {"gait:\n  order: [LH, LH, RH, RF]\n", "gait.order[1]: expected each of LF, RF, LH, RH once"},
+      {"contact:\n  normal: [0, 0, -1]\n", "contact.normal: must be a unit-length vector with positive z"},
+  };
+  for (const auto& [text, expected] : cases) {
+    std::ofstream(path) << text;
+    try {
+      make_controller(kPlugin, path, info());
+      ADD_FAILURE() << "accepted: " << text;
+    } catch (const PluginError& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace legd::impedance_qp
