@@ -3,3 +3,4 @@ find_package(mujoco REQUIRED)
 legd_add_executable(bench_dynamics SOURCES bench_dynamics.cpp
                     DEPS legd::dynamics legd::dynamics_urdf mujoco::mujoco benchmark::benchmark)
 target_compile_definitions(bench_dynamics PRIVATE LEGD_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_include_directories(bench_dynamics PRIVATE ${PROJECT_SOURCE_DIR}/tests/dynamics)

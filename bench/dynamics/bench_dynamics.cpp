@@ -6,16 +6,12 @@
 // Usage: bench_dynamics [URDF] [google-benchmark flags]; default repetitions 15.
 #include <benchmark/benchmark.h>
 #include <mujoco/mujoco.h>
-#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <map>
 #include <memory>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -24,6 +20,7 @@
 #include "legd/dynamics/kinematics.hpp"
 #include "legd/dynamics/urdf.hpp"
 #include "legd/dynamics/whole_body.hpp"
+#include "mujoco_reference.hpp"  // tests/dynamics: the MuJoCo loader the tests use
 
 namespace {
 
@@ -49,43 +46,13 @@ struct Fixture {
 std::unique_ptr<Fixture> fixture;
 Fixture* fx = nullptr;
 
-// Position just after the opening <robot ...> tag, skipping XML comments; npos if none.
-std::size_t after_robot_tag(const std::string& xml) {
-  std::size_t pos = 0;
-  while (true) {
-    const std::size_t tag = xml.find("<robot", pos);
-    const std::size_t comment = xml.find("<!--", pos);
-    if (tag == std::string::npos) return std::string::npos;
-    if (comment != std::string::npos && comment < tag) {
-      const std::size_t end = xml.find("-->", comment + 4);
-      if (end == std::string::npos) return std::string::npos;
-      pos = end + 3;
-      continue;
-    }
-    const std::size_t close = xml.find('>', tag);
-    return close == std::string::npos ? close : close + 1;
-  }
-}
-
 mjModel* load_mujoco(const std::string& path, const std::string& root) {
-  std::ifstream in(path);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  std::string xml = ss.str();
-  const std::size_t at = after_robot_tag(xml);
-  if (at == std::string::npos) return nullptr;
-  // MuJoCo's URDF importer frees the root only as the child of a floating joint from "world".
-  xml.insert(at,
-             "<link name=\"world\"/><joint name=\"legd_free\" type=\"floating\"><parent link=\"world\"/>"
-             "<child link=\"" + root + "\"/></joint>");
-  const auto tmp = std::filesystem::temp_directory_path() /
-                   ("legd_bench_dynamics_" + std::to_string(::getpid()) + ".urdf");
-  { std::ofstream out(tmp); out << xml; }
-  char err[1000] = "";
-  mjModel* m = mj_loadXML(tmp.c_str(), nullptr, err, sizeof(err));
-  std::filesystem::remove(tmp);
-  if (m == nullptr) std::fprintf(stderr, "MuJoCo: %s\n", err);
-  return m;
+  try {
+    return legd::dynamics::test::load_urdf_into_mujoco(path, root);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "%s\n", e.what());
+    return nullptr;
+  }
 }
 
 void set_mj(int s) {
@@ -119,7 +86,7 @@ void setup(const std::string& path) {
   for (int i = 0; i < model.nbodies; ++i) {
     const auto ui = static_cast<std::size_t>(i);
     const bool free = model.joint_type[ui] == dyn::JointType::kFree;
-    const int j = mj_name2id(fx->m, mjOBJ_JOINT, free ? "legd_free" : model.joint_names[ui].c_str());
+    const int j = mj_name2id(fx->m, mjOBJ_JOINT, free ? legd::dynamics::test::kFreeJointName : model.joint_names[ui].c_str());
     for (int k = 0; k < (free ? 6 : 1); ++k) dof[static_cast<std::size_t>(model.v_index[ui] + k)] = fx->m->jnt_dofadr[j] + k;
     for (int k = 0; k < (free ? 7 : 1); ++k) qadr[static_cast<std::size_t>(model.q_index[ui] + k)] = fx->m->jnt_qposadr[j] + k;
   }

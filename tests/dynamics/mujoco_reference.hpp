@@ -50,30 +50,41 @@ inline std::size_t after_robot_tag(const std::string& xml) {
   }
 }
 
+// Loads a URDF into MuJoCo. With `free_root` non-empty that root link is made floating:
+// MuJoCo 2.2.2's URDF importer frees the root only as the child of a floating joint from a
+// link named "world", so one (called kFreeJointName) is inserted into the text, which is
+// loaded from a temporary file at full precision. Throws std::runtime_error.
+inline constexpr const char* kFreeJointName = "legd_test_free";
+
+inline mjModel* load_urdf_into_mujoco(const std::string& urdf_path, const std::string& free_root) {
+  std::ifstream in(urdf_path);
+  if (!in) throw std::runtime_error("cannot read " + urdf_path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string xml = ss.str();
+  if (!free_root.empty()) {
+    const std::size_t at = after_robot_tag(xml);
+    if (at == std::string::npos) throw std::runtime_error("no <robot> element in " + urdf_path);
+    xml.insert(at, std::string("\n  <link name=\"world\"/>\n  <joint name=\"") + kFreeJointName +
+                       "\" type=\"floating\"><parent link=\"world\"/><child link=\"" +
+                       free_root + "\"/></joint>\n");
+  }
+  static int counter = 0;
+  const auto tmp = std::filesystem::temp_directory_path() /
+                   ("legd_mj_" + std::to_string(::getpid()) + "_" + std::to_string(++counter) +
+                    ".urdf");
+  { std::ofstream out(tmp); out << xml; }
+  char err[1000] = "";
+  mjModel* m = mj_loadXML(tmp.c_str(), nullptr, err, sizeof(err));
+  std::filesystem::remove(tmp);
+  if (m == nullptr) throw std::runtime_error(std::string("MuJoCo could not load: ") + err);
+  return m;
+}
+
 class MujocoReference {
  public:
   MujocoReference(const Model& model, const std::string& urdf_path) : model_(model) {
-    std::ifstream in(urdf_path);
-    if (!in) throw std::runtime_error("cannot read " + urdf_path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    std::string xml = ss.str();
-    if (model.floating_base) {
-      const std::string root = model.body_names[0];
-      const std::string inject = "\n  <link name=\"world\"/>\n  <joint name=\"legd_test_free\" type=\"floating\">"
-                                 "<parent link=\"world\"/><child link=\"" + root + "\"/></joint>\n";
-      const std::size_t at = after_robot_tag(xml);
-      if (at == std::string::npos) throw std::runtime_error("no <robot> element in " + urdf_path);
-      xml.insert(at, inject);
-    }
-    const auto tmp = std::filesystem::temp_directory_path() /
-                     ("legd_mj_" + std::to_string(::getpid()) + "_" +
-                      std::to_string(reinterpret_cast<std::uintptr_t>(this)) + ".urdf");
-    { std::ofstream out(tmp); out << xml; }
-    char err[1000] = "";
-    m_ = mj_loadXML(tmp.c_str(), nullptr, err, sizeof(err));
-    std::filesystem::remove(tmp);
-    if (m_ == nullptr) throw std::runtime_error(std::string("MuJoCo could not load: ") + err);
+    m_ = load_urdf_into_mujoco(urdf_path, model.floating_base ? model.body_names[0] : "");
     // Dynamics only: no contacts, constraints or passive forces.
     m_->opt.disableflags |= mjDSBL_CONSTRAINT | mjDSBL_CONTACT | mjDSBL_PASSIVE;
     m_->opt.enableflags |= mjENBL_ENERGY;
@@ -86,7 +97,7 @@ class MujocoReference {
       const auto ui = static_cast<std::size_t>(i);
       int jid;
       if (model.joint_type[ui] == JointType::kFree) {
-        jid = mj_name2id(m_, mjOBJ_JOINT, "legd_test_free");
+        jid = mj_name2id(m_, mjOBJ_JOINT, kFreeJointName);
       } else {
         jid = mj_name2id(m_, mjOBJ_JOINT, model.joint_names[ui].c_str());
       }
