@@ -1,5 +1,9 @@
 # legd-scenario: scenario files (scenarios/*.yaml) run on legd::sim with a controller
 # plugin loaded through legd::controller_loader. docs/scenarios.md describes them.
+# Needs the controllers component (the plugin and its loader).
+if(NOT TARGET impedance_qp OR NOT TARGET legd::controller_loader)
+  return()
+endif()
 find_package(yaml-cpp REQUIRED)
 
 legd_add_executable(legd-scenario SOURCES src/main.cpp src/scenario.cpp

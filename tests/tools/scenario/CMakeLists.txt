@@ -6,6 +6,9 @@
 if(NOT TARGET legd-scenario)
   return()
 endif()
+if(NOT TARGET legd-scenario)
+  return()
+endif()
 foreach(name IN ITEMS stand push load)
   add_test(NAME scenario.${name}
            COMMAND legd-scenario ${PROJECT_SOURCE_DIR}/tools/scenario/scenarios/${name}.yaml

@@ -20,14 +20,12 @@
 #include <string_view>
 #include <vector>
 
+#include "cli_common.hpp"
 #include "legd/canlog/log_format.hpp"
 #include "legd/canlog/recorder.hpp"
 #include "legd/drivers/socket_can_bus.hpp"
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-extern "C" void on_signal(int) { g_stop.store(true); }
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
@@ -37,13 +35,11 @@ extern "C" void on_signal(int) { g_stop.store(true); }
   std::exit(2);
 }
 
-double monotonic_s() {
-  timespec now{};
-  clock_gettime(CLOCK_MONOTONIC, &now);
-  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
-}
-
 }  // namespace
+
+using legd::canlog::cli::g_stop;
+using legd::canlog::cli::monotonic_s;
+using legd::canlog::cli::stop_on_signals;
 
 int main(int argc, char** argv) {
   std::string output;
@@ -88,8 +84,7 @@ int main(int argc, char** argv) {
       buses[b].open(interfaces[b], options);
       fds.push_back({buses[b].native_handle(), POLLIN, 0});
     }
-    std::signal(SIGINT, on_signal);
-    std::signal(SIGTERM, on_signal);
+    stop_on_signals();
     std::fprintf(stderr, "legd-can-record: ready\n");
     std::fflush(stderr);
 
