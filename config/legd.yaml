@@ -71,8 +71,8 @@ loop:
   reply_deadline_us: 1500          # [us] after a tick's start, drive replies must be in
 
 controller:
-  plugin: liblegd_impedance_qp.so  # shared object; a bare name is searched by dlopen
-  config: controllers/impedance_qp.yaml   # the plugin's own file (opaque here), optional
+  plugin: libimpedance_qp.so       # shared object; a bare name is searched by dlopen
+  config: ../controllers/impedance_qp/impedance_qp.yaml   # the plugin's own file (opaque here), optional
 
 gains:
   # Joint PD gains of the daemon's own states, per joint kind (the joint name's suffix).
@@ -89,6 +89,36 @@ lcm:
     LEGD_STATE: {decimation: 1}             # 400 Hz
     LEGD_COMMAND: {decimation: 1}           # 400 Hz
     LEGD_STATUS: {decimation: 40}           # 10 Hz
+
+daemon:
+  # The daemon's built-in states (docs/daemon.md): STAND_UP interpolates in joint space
+  # from the lying posture to this one, SIT_DOWN back.
+  stand_posture: [0.0, 0.4, -0.8,    # [rad] LF HAA, HFE, KFE (joint order)
+                  0.0, 0.4, -0.8,    # [rad] RF
+                  0.0, -0.4, 0.8,    # [rad] LH
+                  0.0, -0.4, 0.8]    # [rad] RH
+  stand_up_duration: 3.0           # [s] STAND_UP interpolation
+  sit_down_duration: 3.0           # [s] SIT_DOWN interpolation
+  max_reply_age_ticks: 2           # [ticks] older drive replies are a fault (DAMPING 7.5 ms after the last)
+  # Drive status bits that are faults (DAMPING): over_temperature, over_current,
+  # supply_voltage, encoder_fault, watchdog_tripped, command_rejected, position_limit, saturated.
+  fault_status_bits: [over_temperature, over_current, supply_voltage, encoder_fault]
+  command_timeout: 0.25            # [s] a velocity command not renewed this long means stand still
+  requests:                        # LCM mode commands and parameter changes
+    max_age_ms: 500                # [ms] older requests are refused as stale
+    max_future_ms: 10              # [ms] requests dated further ahead are refused
+    max_vx: 1.5                    # [m/s] |forward velocity| accepted
+    max_vy: 1.0                    # [m/s] |lateral velocity| accepted
+    max_yaw_rate: 2.0              # [rad/s] |yaw rate| accepted
+
+estimator:
+  # Base state estimator (docs/estimator.md); every key optional, units per key there.
+  accel_noise_density: 0.1         # [m/s^2/sqrt(Hz)]
+  foot_stance_random_walk: 0.01    # [m/sqrt(s)]
+  kinematic_position_std: 0.005    # [m]
+  kinematic_velocity_std: 0.03     # [m/s]
+  use_foot_height: true            # flat ground: stance feet anchor the height
+  foot_height_std: 0.02            # [m]
 
 logging:
   level: info                      # trace, debug, info, warn, error, critical, off

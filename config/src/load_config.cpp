@@ -22,6 +22,7 @@ Config load_config(const std::filesystem::path& file) {
   cfg.file = file;
   Sources src;
   std::optional<Value> urdf_key;
+  std::optional<Value> daemon_key;
 
   root.read_map([&](MapReader& m) {
     // Order matters: later sections refer to the joint order, the buses and the period.
@@ -32,6 +33,8 @@ Config load_config(const std::filesystem::path& file) {
     read_controller(m.required("controller"), dir, cfg.controller);
     read_gains(m.required("gains"), cfg, cfg.gains);
     read_lcm(m.required("lcm"), cfg.lcm);
+    daemon_key = m.required("daemon");  // read after the URDF check: it needs the final joints
+    if (auto e = m.optional("estimator")) read_estimator(*e, cfg.estimator);
     cfg.logging.level = "info";
     if (auto logging = m.optional("logging")) {
       logging->read_map([&](MapReader& l) {
@@ -41,6 +44,7 @@ Config load_config(const std::filesystem::path& file) {
     }
   });
   check_urdf(*urdf_key, cfg, src);
+  read_daemon(*daemon_key, cfg, cfg.daemon);
   return cfg;
 }
 

@@ -37,6 +37,10 @@ void read_controller(const Value& v, const std::filesystem::path& dir, Controlle
 /// Fills cfg.gains (needs cfg.robot).
 void read_gains(const Value& v, const Config& cfg, GainsConfig& g);
 void read_lcm(const Value& v, LcmConfig& lcm);
+/// Fills cfg.daemon (needs cfg.robot, cfg.loop and cfg.drives).
+void read_daemon(const Value& v, const Config& cfg, DaemonConfig& d);
+/// Fills cfg.estimator: the known keys, each checked for its range.
+void read_estimator(const Value& v, EstimatorConfig& e);
 /// Loads the URDF and checks the joint order and the drive limits against it.
 void check_urdf(const Value& urdf_key, const Config& cfg, const Sources& src);
 

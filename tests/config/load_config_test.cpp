@@ -146,9 +146,10 @@ TEST_F(LoadConfig, DefaultConfigurationLoadsWithTheExpectedValues) {
   EXPECT_EQ(c.loop.overrun_limit, 10);
   EXPECT_EQ(c.loop.reply_deadline, std::chrono::microseconds(1500));
 
-  EXPECT_EQ(c.controller.plugin, fs::path("liblegd_impedance_qp.so"));  // left for dlopen
+  EXPECT_EQ(c.controller.plugin, fs::path("libimpedance_qp.so"));  // left for dlopen
   EXPECT_EQ(c.controller.config,
-            legd::testing::source_path("config/controllers/impedance_qp.yaml").lexically_normal());
+            legd::testing::source_path("controllers/impedance_qp/impedance_qp.yaml").lexically_normal());
+  EXPECT_TRUE(fs::exists(c.controller.config));
 
   for (std::size_t i = 0; i < 12; ++i) {
     EXPECT_DOUBLE_EQ(c.gains.stand_up.kp[i], 80.0);
@@ -161,6 +162,21 @@ TEST_F(LoadConfig, DefaultConfigurationLoadsWithTheExpectedValues) {
   EXPECT_EQ(c.lcm.decimation.at("LEGD_STATE"), 1);
   EXPECT_EQ(c.lcm.decimation.at("LEGD_STATUS"), 40);
   EXPECT_EQ(c.logging.level, "info");
+
+  ASSERT_EQ(c.daemon.stand_posture.size(), 12u);
+  EXPECT_DOUBLE_EQ(c.daemon.stand_posture[1], 0.4);
+  EXPECT_DOUBLE_EQ(c.daemon.stand_posture[11], 0.8);
+  EXPECT_DOUBLE_EQ(c.daemon.stand_up_duration, 3.0);
+  EXPECT_DOUBLE_EQ(c.daemon.sit_down_duration, 3.0);
+  EXPECT_EQ(c.daemon.max_reply_age_ticks, 2);
+  EXPECT_EQ(c.daemon.fault_status_bits, 0x0F);  // the first four drive status bits
+  EXPECT_DOUBLE_EQ(c.daemon.command_timeout, 0.25);
+  EXPECT_EQ(c.daemon.requests.max_age, std::chrono::microseconds(500'000));
+  EXPECT_EQ(c.daemon.requests.max_future, std::chrono::microseconds(10'000));
+  EXPECT_DOUBLE_EQ(c.daemon.requests.max_vx, 1.5);
+  EXPECT_DOUBLE_EQ(c.estimator.values.at("kinematic_velocity_std"), 0.03);
+  EXPECT_DOUBLE_EQ(c.estimator.values.at("use_foot_height"), 1.0);
+  EXPECT_EQ(c.estimator.values.count("stance_threshold"), 0u);  // not given: the default
 }
 
 TEST_F(LoadConfig, RelativePathsAreRelativeToTheYamlFile) {
@@ -192,6 +208,66 @@ TEST_F(LoadConfig, ClassicCanBusTakesNoDataBitrate) {
   EXPECT_FALSE(c.can.buses[3].fd);
   EXPECT_EQ(c.can.buses[3].interface, "vcan3");
   EXPECT_EQ(c.can.buses[3].data_bitrate, 1'000'000u);
+}
+
+TEST_F(LoadConfig, StandPostureNeedsOneEntryPerJoint) {
+  const int line = replace("                  0.0, -0.4, 0.8]    # [rad] RH", "                  0.0, -0.4]    # [rad] RH");
+  const std::string msg = error();
+  EXPECT_THAT(msg, HasSubstr(at(line - 3)));
+  EXPECT_THAT(msg, HasSubstr("daemon.stand_posture: expected 12 joint positions (one per joint of "
+                             "robot.joint_order), got 11"));
+}
+
+TEST_F(LoadConfig, StandPostureOutsideTheJointLimits) {
+  const int line = replace("stand_posture: [0.0, 0.4, -0.8,", "stand_posture: [0.0, 12.0, -0.8,");
+  const std::string msg = error();
+  EXPECT_THAT(msg, HasSubstr(at(line)));
+  EXPECT_THAT(msg, HasSubstr("daemon.stand_posture[1]: 12 is out of range [-9.42, 9.42]"));
+}
+
+TEST_F(LoadConfig, UnknownDriveStatusBit) {
+  const int line = replace("fault_status_bits: [over_temperature,", "fault_status_bits: [over_temp,");
+  const std::string msg = error();
+  EXPECT_THAT(msg, HasSubstr(at(line)));
+  EXPECT_THAT(msg, HasSubstr("daemon.fault_status_bits[0]: 'over_temp' is not a drive status bit "
+                             "(known: over_temperature, over_current,"));
+}
+
+TEST_F(LoadConfig, CommandTimeoutShorterThanATick) {
+  const int line = replace("command_timeout: 0.25", "command_timeout: 0.001");
+  const std::string msg = error();
+  EXPECT_THAT(msg, HasSubstr(at(line)));
+  EXPECT_THAT(msg, HasSubstr("daemon.command_timeout: must be at least one tick period"));
+}
+
+TEST_F(LoadConfig, MisspeltRequestLimitKey) {
+  replace("max_vy: 1.0 ", "max_vz: 1.0 ");
+  const std::string msg = error();
+  EXPECT_THAT(msg, HasSubstr("daemon.requests: missing required key 'max_vy'"));
+  EXPECT_THAT(msg, HasSubstr("'max_vz' a misspelling"));
+}
+
+TEST_F(LoadConfig, EstimatorValueOutOfRange) {
+  const int line = replace("kinematic_velocity_std: 0.03", "kinematic_velocity_std: -1");
+  const std::string msg = error();
+  EXPECT_THAT(msg, HasSubstr(at(line)));
+  EXPECT_THAT(msg, HasSubstr("estimator.kinematic_velocity_std: -1 is out of range"));
+}
+
+TEST_F(LoadConfig, UnknownEstimatorKey) {
+  const int line = replace("kinematic_velocity_std: 0.03", "kinematic_velocity_sd: 0.03");
+  const std::string msg = error();
+  EXPECT_THAT(msg, HasSubstr(at(line)));
+  EXPECT_THAT(msg, HasSubstr("estimator.kinematic_velocity_sd: unknown key 'kinematic_velocity_sd'"));
+}
+
+TEST_F(LoadConfig, DaemonSectionIsRequired) {
+  const auto pos = yaml_.find("daemon:\n");
+  const auto end = yaml_.find("\nestimator:");
+  ASSERT_NE(pos, std::string::npos);
+  ASSERT_NE(end, std::string::npos);
+  yaml_.erase(pos, end - pos);
+  EXPECT_THAT(error(), HasSubstr("missing required key 'daemon'"));
 }
 
 // ---- files ------------------------------------------------------------------------------

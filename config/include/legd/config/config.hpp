@@ -104,6 +104,35 @@ struct LcmConfig {
   std::map<std::string, int> decimation; ///< channel -> publish every n-th tick [ticks]
 };
 
+/// Limits on requests from tools (LCM mode commands and parameter changes).
+struct RequestLimits {
+  std::chrono::microseconds max_age{500'000};   ///< older requests are refused as stale
+  std::chrono::microseconds max_future{10'000}; ///< tolerated lead of a request's utime
+  double max_vx = 1.5;        ///< [m/s] |forward velocity| accepted
+  double max_vy = 1.0;        ///< [m/s] |lateral velocity| accepted
+  double max_yaw_rate = 2.0;  ///< [rad/s] |yaw rate| accepted
+};
+
+/// The daemon's own states and fault rules (the `daemon` section).
+struct DaemonConfig {
+  std::vector<double> stand_posture;  ///< [rad] STAND_UP target, per joint in joint order
+  double stand_up_duration = 0.0;     ///< [s] STAND_UP interpolation, > 0
+  double sit_down_duration = 0.0;     ///< [s] SIT_DOWN interpolation, > 0
+  /// [ticks] a joint whose last reply is older is stale (a fault: DAMPING).
+  int max_reply_age_ticks = 2;
+  /// Drive status bits (legd::drivers::protocol::drive_status) that are faults.
+  std::uint16_t fault_status_bits = 0;
+  /// [s] a velocity command not renewed within this falls back to zero velocity.
+  double command_timeout = 0.25;
+  RequestLimits requests;
+};
+
+/// Tuning of the base state estimator (`estimator` section; every key optional, the
+/// defaults are legd::estimator::EstimatorParams'). Units as there.
+struct EstimatorConfig {
+  std::map<std::string, double> values;  ///< key -> value, only the keys given
+};
+
 struct LoggingConfig {
   std::string level;  ///< spdlog level name: trace, debug, info, warn, error, critical, off
 };
@@ -117,6 +146,8 @@ struct Config {
   ControllerConfig controller;
   GainsConfig gains;
   LcmConfig lcm;
+  DaemonConfig daemon;
+  EstimatorConfig estimator;
   LoggingConfig logging;
 
   std::size_t num_joints() const { return robot.joint_order.size(); }
