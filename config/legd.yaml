@@ -60,7 +60,10 @@ drives:
   #   LF_KFE: {position: {lower: -2.8, upper: 0.2}}
   joints: {}
   watchdog_timeout_ms: 20          # [ms] drive stops itself when commands stop this long
-  torque_rate_limit: 4000.0        # [Nm/s] max change of command torque (10 Nm per tick at 400 Hz)
+  # [Nm/s] max change of command torque: 30 Nm per tick at 400 Hz. A guard against wild
+  # outputs, not a filter: impedance_qp steps up to 23 Nm in one tick when a foot lifts off
+  # (measured, test_daemon_sim), which a tighter limit would reject as a fault.
+  torque_rate_limit: 12000.0
 
 loop:
   rate_hz: 400                     # [Hz] control loop rate (period 2500 us)
@@ -119,6 +122,7 @@ estimator:
   kinematic_velocity_std: 0.03     # [m/s]
   use_foot_height: true            # flat ground: stance feet anchor the height
   foot_height_std: 0.02            # [m]
+  foot_height_in_stance: 0.00775   # [m] foot frame above the ground: sphere radius 0.031 - centre offset 0.02325 (URDF)
 
 logging:
   level: info                      # trace, debug, info, warn, error, critical, off

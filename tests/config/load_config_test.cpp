@@ -136,7 +136,7 @@ TEST_F(LoadConfig, DefaultConfigurationLoadsWithTheExpectedValues) {
     EXPECT_DOUBLE_EQ(l.position_upper, 9.42);
   }
   EXPECT_EQ(c.drives.watchdog_timeout, std::chrono::milliseconds(20));
-  EXPECT_DOUBLE_EQ(c.drives.torque_rate_limit, 4000.0);
+  EXPECT_DOUBLE_EQ(c.drives.torque_rate_limit, 12000.0);
 
   EXPECT_EQ(c.loop.rate_hz, 400);
   EXPECT_EQ(c.loop.period(), std::chrono::microseconds(2500));
@@ -473,7 +473,7 @@ TEST_F(LoadConfig, MissingSection) {
 }
 
 TEST_F(LoadConfig, MissingValue) {
-  const int line = replace("torque_rate_limit: 4000.0 ", "torque_rate_limit: ");
+  const int line = replace("torque_rate_limit: 12000.0\n", "torque_rate_limit:\n");
   const std::string msg = error();
   EXPECT_THAT(msg, HasSubstr(at(line)));
   EXPECT_THAT(msg, HasSubstr("drives.torque_rate_limit: missing value"));

@@ -51,6 +51,7 @@ const char* refusal_name(Refusal r) noexcept {
     case Refusal::kFaultActive: return "a fault is still present";
     case Refusal::kInvalidPosture: return "measured joint positions not finite";
     case Refusal::kUnknownRequest: return "unknown request";
+    case Refusal::kNotArmed: return "not armed (real-time set-up failed, not a development run)";
   }
   return "unknown refusal";
 }

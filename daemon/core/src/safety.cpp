@@ -191,6 +191,9 @@ void SafetyMachine::begin_tick(std::uint64_t tick, std::span<const double> q_mea
 
 Refusal SafetyMachine::request(Request r, std::int64_t request_id) noexcept {
   TableEntry t = table(state_, r);
+  if (!armed_ && t.refusal == Refusal::kNone && t.to != State::kIdle) {
+    t.refusal = Refusal::kNotArmed;  // drives stay off: real-time set-up failed
+  }
   if (t.refusal == Refusal::kNone && t.to == State::kStandUp) {
     if ((fault_levels_ & kAllFaults) != 0) {
       t.refusal = Refusal::kFaultActive;

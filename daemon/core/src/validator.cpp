@@ -57,7 +57,21 @@ OutputValidator::OutputValidator(const ValidatorLimits& limits) : limits_(limits
   }
 }
 
+double OutputValidator::applied_torque(const legd_controller_output& out, std::uint32_t i,
+                                       std::span<const double> q,
+                                       std::span<const double> dq) const noexcept {
+  if (out.joint_mode[i] != LEGD_JOINT_MODE_IMPEDANCE || i >= q.size() || i >= dq.size()) {
+    return out.tau[i];
+  }
+  return out.tau[i] + out.kp[i] * (out.q_des[i] - q[i]) + out.kd[i] * (out.dq_des[i] - dq[i]);
+}
+
 ValidationResult OutputValidator::check(const legd_controller_output& out) const noexcept {
+  return check(out, {}, {});
+}
+
+ValidationResult OutputValidator::check(const legd_controller_output& out, std::span<const double> q,
+                                        std::span<const double> dq) const noexcept {
   const std::uint32_t n = limits_.joint_count;
   if (out.joint_count != n) {
     return {Check::kJointCount, out.joint_count > 255 ? 255U : out.joint_count,
@@ -77,19 +91,28 @@ ValidationResult OutputValidator::check(const legd_controller_output& out) const
       if (out.kp[i] < 0.0) return {Check::kNegativeGain, i, out.kp[i], 0.0};
       if (out.kd[i] < 0.0) return {Check::kNegativeGain, i, out.kd[i], 0.0};
     }
-    if (std::fabs(tau) > limits_.torque_limit[i]) {
+    // The limit itself passes, and so does a solver's rounding at it (1e-9 relative): a
+    // QP that bounds |tau| by the limit returns it to its primal tolerance.
+    if (std::fabs(tau) > limits_.torque_limit[i] * (1.0 + 1e-9)) {
       return {Check::kTorqueLimit, i, tau, limits_.torque_limit[i]};
     }
-    const double step = std::fabs(tau - tau_prev_[i]);
+    const double applied = applied_torque(out, i, q, dq);
+    if (!std::isfinite(applied)) return {Check::kNotFinite, i, applied, 0.0};
+    const double step = std::fabs(applied - tau_prev_[i]);
     if (step > limits_.rate_limit[i]) return {Check::kRateLimit, i, step, limits_.rate_limit[i]};
   }
   return {};
 }
 
 ValidationResult OutputValidator::validate(const legd_controller_output& out) noexcept {
-  const ValidationResult r = check(out);
+  return validate(out, {}, {});
+}
+
+ValidationResult OutputValidator::validate(const legd_controller_output& out, std::span<const double> q,
+                                           std::span<const double> dq) noexcept {
+  const ValidationResult r = check(out, q, dq);
   if (r.ok()) {
-    for (std::uint32_t i = 0; i < limits_.joint_count; ++i) tau_prev_[i] = out.tau[i];
+    for (std::uint32_t i = 0; i < limits_.joint_count; ++i) tau_prev_[i] = applied_torque(out, i, q, dq);
   } else {
     ++rejected_;
   }

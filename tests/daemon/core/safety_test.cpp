@@ -247,6 +247,28 @@ TEST(SafetyMachine, EstopIsLatchedUntilClearedAndClearsIntoDamping) {
   EXPECT_EQ(rig.sm.state(), State::kDamping);  // never straight back into CONTROL
 }
 
+TEST(SafetyMachine, NotArmedStaysInIdleAndSaysWhy) {
+  Rig rig;
+  rig.sm.set_armed(false);
+  rig.step();
+  for (const Request r : kRequests) {
+    if (r == Request::kIdle) continue;
+    const Refusal why = rig.sm.request(r, 7);
+    EXPECT_TRUE(why == Refusal::kNotArmed || why == Refusal::kWrongState || why == Refusal::kNotInEstop)
+        << request_name(r) << ": " << refusal_name(why);
+  }
+  EXPECT_EQ(rig.sm.request(Request::kDamping, 8), Refusal::kNotArmed);
+  EXPECT_EQ(rig.sm.state(), State::kIdle);
+  const auto ev = drain(*rig.events);
+  ASSERT_FALSE(ev.empty());
+  EXPECT_EQ(ev.back().refusal, Refusal::kNotArmed);
+  EXPECT_EQ(ev.back().request_id, 8);
+  EXPECT_NE(describe(ev.back()).find("not armed"), std::string::npos) << describe(ev.back());
+  rig.sm.set_armed(true);
+  EXPECT_EQ(rig.sm.request(Request::kDamping), Refusal::kNone);
+  EXPECT_EQ(rig.sm.state(), State::kDamping);
+}
+
 TEST(SafetyMachine, IdleSendsDrivesOff) {
   Rig rig;
   rig.step();

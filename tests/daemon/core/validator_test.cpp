@@ -108,7 +108,7 @@ TEST(OutputValidator, ImpedanceFieldsMustBeFiniteWithNonNegativeGains) {
   EXPECT_TRUE(v.check(torque).ok());
 }
 
-TEST(OutputValidator, OverTheTorqueLimitIsRejectedAtTheLimitPasses) {
+TEST(OutputValidator, OverTheTorqueLimitIsRejectedAtTheLimitAndItsRoundingPasses) {
   OutputValidator v(limits());
   std::array<double, kJoints> prev{};
   prev.fill(kTorque - 1.0);
@@ -117,7 +117,9 @@ TEST(OutputValidator, OverTheTorqueLimitIsRejectedAtTheLimitPasses) {
   for (std::uint32_t i = 0; i < kJoints; ++i) out.tau[i] = kTorque - 1.0;
   out.tau[7] = kTorque;
   EXPECT_TRUE(v.check(out).ok());
-  out.tau[7] = std::nextafter(kTorque, 100.0);
+  out.tau[7] = kTorque * (1.0 + 0.5e-9);  // a solver's rounding at the limit passes
+  EXPECT_TRUE(v.check(out).ok());
+  out.tau[7] = kTorque * (1.0 + 2e-9);
   expect_rejected(v, out, Check::kTorqueLimit, 7);
   EXPECT_EQ(v.check(out).limit, kTorque);
   v.reset(std::array<double, kJoints>{});
@@ -153,6 +155,37 @@ TEST(OutputValidator, OverTheRateLimitIsRejectedUntilResetToTheMeasuredTorque) {
   EXPECT_EQ(v.tau_prev()[9], 0.0);
 }
 
+TEST(OutputValidator, WithMeasuredStateTheRateLimitAppliesToTheTorqueAnImpedanceJointWillApply) {
+  OutputValidator v(limits());
+  std::array<double, kJoints> measured{}, q{}, dq{};
+  measured[2] = -18.0;  // the knee carries the robot
+  v.reset(measured);
+  legd_controller_output out = good_output();
+  for (std::uint32_t i = 0; i < kJoints; ++i) {
+    out.tau[i] = 0.0;
+    out.joint_mode[i] = LEGD_JOINT_MODE_IMPEDANCE;
+    out.q_des[i] = q[i];
+    out.kp[i] = 200.0;
+    out.kd[i] = 5.0;
+  }
+  // Holding with zero feed-forward, but q_des 0.09 rad below the knee: applies -18 Nm.
+  out.q_des[2] = q[2] - 0.09;
+  EXPECT_FALSE(v.check(out).ok()) << "without q, dq: feed-forward 0 vs -18 Nm";
+  ASSERT_TRUE(v.validate(out, q, dq).ok());
+  EXPECT_NEAR(v.tau_prev()[2], -18.0, 1e-12);
+  // A jump of the set point by 0.06 rad is 12 Nm in one tick: over the 10 Nm rate limit.
+  out.q_des[2] = q[2] + 0.06 - 0.09;
+  const ValidationResult r = v.check(out, q, dq);
+  EXPECT_EQ(r.check, Check::kRateLimit);
+  EXPECT_EQ(r.joint, 2u);
+  EXPECT_NEAR(r.value, 12.0, 1e-9);
+  // A torque-mode joint is unaffected by q, dq.
+  out.q_des[2] = q[2] - 0.09;
+  out.joint_mode[5] = LEGD_JOINT_MODE_TORQUE;
+  out.tau[5] = kRate + 0.5;
+  EXPECT_EQ(v.check(out, q, dq).joint, 5u);
+}
+
 TEST(OutputValidator, AWrongJointCountIsRejected) {
   for (const std::uint32_t n : {0u, 11u, 13u, 16u, 1000u}) {
     OutputValidator v(limits());
@@ -186,7 +219,7 @@ TEST(OutputValidator, LimitsFromTheDefaultConfig) {
   ASSERT_EQ(l.joint_count, 12u);
   for (std::uint32_t i = 0; i < l.joint_count; ++i) {
     EXPECT_DOUBLE_EQ(l.torque_limit[i], 40.0);
-    EXPECT_DOUBLE_EQ(l.rate_limit[i], 10.0);  // 4000 Nm/s at 400 Hz
+    EXPECT_DOUBLE_EQ(l.rate_limit[i], 30.0);  // 12000 Nm/s at 400 Hz
   }
 }
 

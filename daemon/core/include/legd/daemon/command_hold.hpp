@@ -29,6 +29,9 @@ class CommandHold {
     has_ = true;
   }
   void clear() noexcept { has_ = false; }
+  /// Changes the timeout (>= 1 tick) for the command in force and later ones.
+  void set_timeout(std::uint64_t timeout_ticks) noexcept { timeout_ = timeout_ticks == 0 ? 1 : timeout_ticks; }
+  [[nodiscard]] std::uint64_t timeout() const noexcept { return timeout_; }
 
   /// The command if it is fresh at `tick`, else zero velocity.
   [[nodiscard]] VelocityCommand get(std::uint64_t tick) const noexcept {

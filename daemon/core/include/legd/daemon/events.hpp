@@ -62,6 +62,7 @@ enum class Refusal : std::uint8_t {
   kFaultActive,     ///< STAND_UP refused while a fault condition is still present
   kInvalidPosture,  ///< STAND_UP refused: a measured joint position is not finite
   kUnknownRequest,  ///< a request number outside the enumeration
+  kNotArmed,        ///< the daemon may not arm the drives (real-time set-up failed): IDLE only
 };
 
 /// Stable event codes (event_t.code). Kept as a catalogue: never renumber.

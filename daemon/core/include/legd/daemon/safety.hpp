@@ -139,6 +139,12 @@ class SafetyMachine {
   /// As above, for a raw mode_command_t.requested_mode (kUnknownRequest if outside).
   Refusal request_raw(std::int32_t requested_mode, std::int64_t request_id = -1) noexcept;
 
+  /// Whether the drives may be armed (default true). When false every request that
+  /// would leave IDLE (or stay out of it) is refused with kNotArmed: the daemon sets it
+  /// when the real-time set-up failed outside a development run. Real-time safe.
+  void set_armed(bool armed) noexcept { armed_ = armed; }
+  [[nodiscard]] bool armed() const noexcept { return armed_; }
+
   /// A fault found during the tick (plugin error, validation failure, or any other):
   /// always acts (DAMPING; in ESTOP or DAMPING the state stays) and records an event.
   /// Real-time safe.
@@ -180,6 +186,7 @@ class SafetyMachine {
   SafetyConfig config_;
   EventRing* events_;
   State state_ = State::kIdle;
+  bool armed_ = true;
   std::uint64_t tick_ = 0;
   std::uint64_t entry_tick_ = 0;  // tick at which state_ was entered
   FaultMask fault_levels_ = 0;

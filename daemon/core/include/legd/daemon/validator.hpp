@@ -9,7 +9,9 @@
 //   gains         impedance kp, kd >= 0
 //   torque limit  |tau| <= torque_limit[joint]
 //   rate limit    |tau - tau_prev| <= rate_limit[joint] (per tick), where tau_prev is the
-//                 torque of the last output that passed, or what reset() set
+//                 torque of the last output that passed, or what reset() set (with the
+//                 measured q, dq given, tau of an impedance-mode joint is the torque it
+//                 will apply: tau + kp (q_des - q) + kd (dq_des - dq))
 //
 // Rejected, never clipped: an output that fails any check is not sent at all (the
 // daemon goes to DAMPING). Clipping one joint of a whole-body solution would send a
@@ -81,6 +83,16 @@ class OutputValidator {
   [[nodiscard]] ValidationResult check(const legd_controller_output& out) const noexcept;
   /// check(); when it passes, its tau becomes tau_prev. Counts failures. Real-time safe.
   ValidationResult validate(const legd_controller_output& out) noexcept;
+  /// The same with the measured joint positions and velocities (joint order): the rate
+  /// limit then applies to the torque the drive will apply, which for a joint in
+  /// impedance mode is tau + kp (q_des - q) + kd (dq_des - dq), not the feed-forward
+  /// alone; that torque becomes tau_prev. (A joint-impedance output that holds a posture
+  /// with zero feed-forward is continuous with the torque the joint carries; its
+  /// feed-forward is not.) Real-time safe.
+  [[nodiscard]] ValidationResult check(const legd_controller_output& out, std::span<const double> q,
+                                       std::span<const double> dq) const noexcept;
+  ValidationResult validate(const legd_controller_output& out, std::span<const double> q,
+                            std::span<const double> dq) noexcept;
   /// Sets tau_prev [Nm] (joint_count entries; missing ones 0, non-finite ones 0), e.g. to
   /// the measured joint torques when CONTROL starts, so that the rate limit is relative
   /// to what the joints apply now. Real-time safe.
@@ -93,6 +105,8 @@ class OutputValidator {
   [[nodiscard]] std::uint64_t rejected() const noexcept { return rejected_; }
 
  private:
+  [[nodiscard]] double applied_torque(const legd_controller_output& out, std::uint32_t i,
+                                      std::span<const double> q, std::span<const double> dq) const noexcept;
   ValidatorLimits limits_;
   std::array<double, LEGD_MAX_JOINTS> tau_prev_{};
   std::uint64_t rejected_ = 0;

@@ -1,0 +1,180 @@
+#pragma once
+// DaemonCore: one tick of the legd daemon, without the clock and without LCM. It owns
+// the estimator, the safety machine, the validator, the controller instance and the
+// rings to the other threads; the drivers' RobotInterface is given. The program
+// (daemon/app/src/main.cpp) calls it from the real-time thread:
+//
+//   const LoopTick t = loop.wait();
+//   core.begin_tick(t, utime_us);        // SYNC on every bus
+//   do core.collect(); while (!core.replies_complete() && before the reply deadline);
+//   core.end_tick(t);                    // faults, requests, estimator, plugin, checks,
+//                                        // commands out, telemetry record
+//
+// Tests and the tick benchmark drive the same calls with an in-memory bus and the
+// simulated robot in one process (no clock at all), so the daemon is deterministic
+// given its inputs: the controller's only clock is the tick.
+//
+// Real-time safe: begin_tick, collect, replies_complete, end_tick, offer_controller's
+// RT half (the swap happens inside end_tick), the accessors. They never allocate, lock,
+// log, throw or block (the buses' send/receive are non-blocking system calls).
+// Not real-time safe: construction (loads nothing itself, but allocates and throws).
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <memory>
+#include <span>
+
+#include "legd/controller/loader.hpp"
+#include "legd/daemon/app/records.hpp"
+#include "legd/daemon/command_hold.hpp"
+#include "legd/daemon/fault_scan.hpp"
+#include "legd/daemon/intake.hpp"
+#include "legd/daemon/safety.hpp"
+#include "legd/daemon/validator.hpp"
+#include "legd/drivers/robot_interface.hpp"
+#include "legd/dynamics/model.hpp"
+#include "legd/estimator/contact_detector.hpp"
+#include "legd/estimator/state_estimator.hpp"
+
+namespace legd::config {
+struct Config;
+}
+
+namespace legd::daemon {
+
+/// The daemon's own parameters (owner kDaemon in the ParamTable), by index.
+enum class DaemonParam : std::uint32_t {
+  kHeightOffset = 0,    ///< "daemon/height_offset" [m] legd_command.height_offset
+  kCommandTimeout = 1,  ///< "daemon/command_timeout" [s] velocity command hold
+};
+inline constexpr std::uint32_t kDaemonParamCount = 2;
+
+/// Estimator parameters from the config's estimator section (defaults where absent),
+/// the IMU mounting from the URDF's imu_link frame. Throws std::invalid_argument.
+estimator::EstimatorParams estimator_params_from(const config::Config& config,
+                                                 const dynamics::Model& model);
+
+/// The plugin's robot description from the config (URDF, joints, limits, period).
+legd_robot_info robot_info_from(const config::Config& config);
+
+/// Run-long sums for the summary printed at exit (RT thread writes, read after join).
+struct RunTotals {
+  std::uint64_t ticks = 0;
+  std::uint64_t control_ticks = 0;
+  double torso_position_error_sq = 0.0;     ///< [m^2] sum over CONTROL ticks of |e_p|^2
+  double torso_height_error_sq = 0.0;       ///< [m^2] of e_z^2
+  double torso_orientation_error_sq = 0.0;  ///< [rad^2]
+  std::uint64_t plugin_failures = 0;
+  std::uint64_t validation_failures = 0;
+  std::uint64_t commands_refused = 0;
+  std::uint64_t replies_missing = 0;
+  std::uint64_t estimator_rejected = 0;
+  std::uint64_t telemetry_dropped = 0;
+  std::uint64_t acks_dropped = 0;
+};
+
+class DaemonCore {
+ public:
+  /// `robot` must outlive the core. `controller` is configured (not active), or null
+  /// (CONTROL is then refused by the plugin error path: DAMPING). Builds the parameter
+  /// table from the daemon's and the controller's parameters. Throws on a bad config.
+  DaemonCore(const config::Config& config, drivers::RobotInterface& robot,
+             const dynamics::Model& model,
+             std::unique_ptr<controller::ControllerInstance> controller);
+  ~DaemonCore();
+  DaemonCore(const DaemonCore&) = delete;
+  DaemonCore& operator=(const DaemonCore&) = delete;
+
+  /// Drives may be armed (false after a failed real-time set-up outside a development run).
+  void set_armed(bool armed) noexcept { safety_.set_armed(armed); }
+
+  // ---- the tick (RT thread) ----
+  /// SYNC on every bus. `utime_us`: CLOCK_MONOTONIC [us] for the telemetry.
+  void begin_tick(const LoopTick& t, std::int64_t utime_us) noexcept;
+  /// Decodes what has arrived. Call until replies_complete() or the deadline.
+  void collect() noexcept;
+  /// Every joint and the IMU answered this tick's SYNC.
+  [[nodiscard]] bool replies_complete() const noexcept;
+  /// The rest of the tick. `consecutive_overruns`: the loop's run of overruns so far
+  /// (PeriodicLoop::consecutive_overruns), for the K-in-a-row fault.
+  void end_tick(const LoopTick& t, std::uint32_t consecutive_overruns = 0) noexcept;
+  /// Asks for DAMPING (as an operator request would), e.g. when the daemon stops.
+  void request_damping() noexcept { safety_.request(Request::kDamping, -1); }
+
+  // ---- the other threads' ends ----
+  IntakeRing& intake() noexcept { return intake_; }         ///< LCM thread pushes
+  TelemetryRing& telemetry() noexcept { return telemetry_; }  ///< telemetry thread pops
+  EventRing& events() noexcept { return events_; }
+  AckRing& acks() noexcept { return acks_; }
+  TimingRing& timing() noexcept { return timing_; }  ///< the loop pushes a window per second
+  /// The parameters requests may name (immutable; any thread).
+  [[nodiscard]] const ParamTable& params() const noexcept { return params_; }
+  /// Default value of table entry i (any thread) and the value at construction.
+  [[nodiscard]] double param_default(std::size_t i) const noexcept { return param_defaults_[i]; }
+  [[nodiscard]] double param_initial(std::size_t i) const noexcept { return param_initial_[i]; }
+  [[nodiscard]] const std::string& param_description(std::size_t i) const noexcept {
+    return param_descriptions_[i];
+  }
+  /// Name of the loaded controller plugin ("" if none).
+  [[nodiscard]] const std::string& controller_name() const noexcept { return controller_name_; }
+
+  // ---- inspection (RT thread, or after it stopped) ----
+  [[nodiscard]] const SafetyMachine& safety() const noexcept { return safety_; }
+  [[nodiscard]] const RunTotals& totals() const noexcept { return totals_; }
+  [[nodiscard]] const estimator::StateEstimator& estimator() const noexcept { return estimator_; }
+  [[nodiscard]] const TelemetryRecord& last_record() const noexcept { return record_; }
+  [[nodiscard]] const legd_robot_state& plugin_input() const noexcept { return plugin_state_; }
+
+ private:
+  void apply_requests(std::uint64_t tick) noexcept;
+  void apply_param(const IntakeRequest& r, std::uint64_t tick) noexcept;
+  void read_inputs(std::uint64_t tick) noexcept;
+  void run_estimator(std::uint64_t tick) noexcept;
+  void fill_plugin_state(std::uint64_t tick) noexcept;
+  /// The commands to send this tick (plugin output in CONTROL, else the machine's).
+  void choose_commands() noexcept;
+  void send_and_record(std::uint64_t tick) noexcept;
+
+  const std::uint32_t joints_;
+  const double period_s_;
+  drivers::RobotInterface& robot_;
+  estimator::StateEstimator estimator_;
+  estimator::ContactDetector detector_;
+  EventRing events_;
+  SafetyMachine safety_;
+  OutputValidator validator_;
+  FaultScanLimits fault_limits_;
+  CommandHold hold_;
+  IntakeLimits intake_limits_;
+  std::unique_ptr<controller::ControllerInstance> controller_;
+  std::string controller_name_;
+  ParamTable params_;
+  std::vector<double> param_defaults_;
+  std::vector<double> param_initial_;
+  std::vector<std::string> param_descriptions_;
+  double height_offset_ = 0.0;
+
+  IntakeRing intake_;
+  TelemetryRing telemetry_;
+  AckRing acks_;
+  TimingRing timing_;
+
+  // per-tick state (fixed size)
+  std::array<double, LEGD_MAX_JOINTS> q_{}, dq_{}, tau_{};
+  std::array<std::uint32_t, LEGD_MAX_JOINTS> ages_{};
+  std::array<std::uint16_t, LEGD_MAX_JOINTS> status_{};
+  estimator::EstimatorInput est_in_;
+  estimator::Vector12d tau12_ = estimator::Vector12d::Zero();
+  std::uint64_t last_estimator_tick_ = 0;
+  bool estimator_started_ = false;
+  std::array<std::uint8_t, LEGD_NUM_FEET> planned_stance_{1, 1, 1, 1};
+  bool have_plan_ = false;
+  legd_robot_state plugin_state_{};
+  legd_controller_output out_{};
+  std::array<drivers::JointCommand, drivers::kMaxJoints> commands_{};
+  TelemetryRecord record_{};
+  RunTotals totals_;
+  std::uint64_t pending_telemetry_drops_ = 0;
+};
+
+}  // namespace legd::daemon

@@ -1,0 +1,473 @@
+#include "legd/daemon/app/daemon.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+#include "legd/config/config.hpp"
+#include "legd/drivers/protocol/messages.hpp"
+
+namespace legd::daemon {
+namespace {
+
+namespace proto = drivers::protocol;
+
+// config/src/read_daemon.cpp names the drive status bits in this order.
+static_assert(proto::drive_status::kOverTemperature == 1U << 0);
+static_assert(proto::drive_status::kOverCurrent == 1U << 1);
+static_assert(proto::drive_status::kSupplyVoltage == 1U << 2);
+static_assert(proto::drive_status::kEncoderFault == 1U << 3);
+static_assert(proto::drive_status::kWatchdogTripped == 1U << 4);
+static_assert(proto::drive_status::kCommandRejected == 1U << 5);
+static_assert(proto::drive_status::kPositionLimit == 1U << 6);
+static_assert(proto::drive_status::kSaturated == 1U << 7);
+static_assert(static_cast<int>(DriveMode::kJointImpedance) == static_cast<int>(proto::Mode::kJointImpedance));
+static_assert(static_cast<int>(DriveMode::kTorque) == static_cast<int>(proto::Mode::kTorque));
+
+SafetyConfig safety_config(const config::Config& c) {
+  return make_safety_config(c, c.daemon.stand_posture, c.daemon.stand_up_duration,
+                            c.daemon.sit_down_duration);
+}
+
+std::uint64_t ticks_of(double seconds, double period) {
+  return static_cast<std::uint64_t>(std::ceil(seconds / period - 1e-9));
+}
+
+IntakeLimits intake_limits(const config::Config& c) {
+  IntakeLimits l;
+  l.max_age_us = c.daemon.requests.max_age.count();
+  l.max_future_us = c.daemon.requests.max_future.count();
+  l.max_vx = c.daemon.requests.max_vx;
+  l.max_vy = c.daemon.requests.max_vy;
+  l.max_yaw_rate = c.daemon.requests.max_yaw_rate;
+  return l;
+}
+
+}  // namespace
+
+legd_robot_info robot_info_from(const config::Config& config) {
+  std::vector<double> tl, vl, lo, up;
+  for (const auto& l : config.drives.limits) {
+    tl.push_back(l.torque);
+    vl.push_back(l.velocity);
+    lo.push_back(l.position_lower);
+    up.push_back(l.position_upper);
+  }
+  const double period = static_cast<double>(config.loop.period().count()) * 1e-9;
+  return controller::make_robot_info(config.robot.urdf, config.robot.joint_order, tl, vl, lo, up, period);
+}
+
+estimator::EstimatorParams estimator_params_from(const config::Config& config,
+                                                 const dynamics::Model& model) {
+  estimator::EstimatorParams p;
+  const auto get = [&](const char* key, double& field) {
+    if (auto it = config.estimator.values.find(key); it != config.estimator.values.end()) field = it->second;
+  };
+  get("accel_noise_density", p.accel_noise_density);
+  get("base_position_random_walk", p.base_position_random_walk);
+  get("foot_stance_random_walk", p.foot_stance_random_walk);
+  get("foot_swing_random_walk", p.foot_swing_random_walk);
+  get("kinematic_position_std", p.kinematic_position_std);
+  get("kinematic_velocity_std", p.kinematic_velocity_std);
+  get("foot_height_std", p.foot_height_std);
+  get("foot_height_in_stance", p.foot_height_in_stance);
+  get("stance_threshold", p.stance_threshold);
+  get("stance_noise_exponent", p.stance_noise_exponent);
+  get("max_velocity_std", p.max_velocity_std);
+  get("initial_velocity_std", p.initial_velocity_std);
+  if (auto it = config.estimator.values.find("use_foot_height"); it != config.estimator.values.end())
+    p.use_foot_height = it->second != 0.0;
+  // The IMU's mounting is the URDF's imu_link frame on the base.
+  const int imu = model.frame_id("imu_link");
+  const dynamics::Frame& f = model.frames[static_cast<std::size_t>(imu)];
+  if (f.body != 0) throw std::invalid_argument("imu_link must be fixed to the base link");
+  p.R_BI = f.R_BF;
+  p.p_BI = f.p_BF;
+  p.max_dt = 0.25;  // a run of skipped periods is still one prediction, not a rejection
+  estimator::validate(p);
+  return p;
+}
+
+DaemonCore::DaemonCore(const config::Config& config, drivers::RobotInterface& robot,
+                       const dynamics::Model& model,
+                       std::unique_ptr<controller::ControllerInstance> controller)
+    : joints_(static_cast<std::uint32_t>(config.num_joints())),
+      period_s_(static_cast<double>(config.loop.period().count()) * 1e-9),
+      robot_(robot),
+      estimator_(model, estimator_params_from(config, model)),
+      detector_(model),
+      safety_(safety_config(config), &events_),
+      validator_(make_validator_limits(config)),
+      hold_(ticks_of(config.daemon.command_timeout, period_s_)),
+      intake_limits_(intake_limits(config)),
+      controller_(std::move(controller)) {
+  if (joints_ != estimator::kNumJoints) {
+    throw std::invalid_argument("legd: the daemon's estimator needs 12 joints, the config has " +
+                                std::to_string(joints_));
+  }
+  fault_limits_.max_reply_age_ticks = static_cast<std::uint32_t>(config.daemon.max_reply_age_ticks);
+  fault_limits_.fault_status_bits = config.daemon.fault_status_bits;
+  fault_limits_.overrun_limit = static_cast<std::uint32_t>(config.loop.overrun_limit);
+
+  // Parameters: the daemon's own, then the controller's ("controller/<name>").
+  params_.add({"daemon/height_offset", "m", -0.1, 0.1, 0, ParamOwner::kDaemon,
+               static_cast<std::uint32_t>(DaemonParam::kHeightOffset)});
+  param_defaults_.push_back(0.0);
+  param_initial_.push_back(0.0);
+  param_descriptions_.push_back("torso height offset added to the controller's nominal height");
+  params_.add({"daemon/command_timeout", "s", period_s_, 10.0, 0, ParamOwner::kDaemon,
+               static_cast<std::uint32_t>(DaemonParam::kCommandTimeout)});
+  param_defaults_.push_back(config.daemon.command_timeout);
+  param_initial_.push_back(config.daemon.command_timeout);
+  param_descriptions_.push_back("a velocity command not renewed within this means stand still");
+  if (controller_) {
+    controller_name_ = controller_->plugin().name();
+    params_.add_controller_params(controller_->params(), "controller/");
+    for (const auto& p : controller_->params()) {
+      double v = p.default_value;
+      (void)controller_->get_param(p.index, v);
+      param_defaults_.push_back(p.default_value);
+      param_initial_.push_back(v);
+      param_descriptions_.push_back(p.description);
+    }
+  }
+
+  plugin_state_.period = period_s_;
+  plugin_state_.joint_count = joints_;
+  record_.num_joints = joints_;
+  est_in_.dt = period_s_;
+}
+
+DaemonCore::~DaemonCore() = default;
+
+void DaemonCore::begin_tick(const LoopTick& /*t*/, std::int64_t utime_us) noexcept {
+  record_.utime_us = utime_us;
+  robot_.begin_tick();
+}
+
+void DaemonCore::collect() noexcept { robot_.collect(); }
+
+bool DaemonCore::replies_complete() const noexcept {
+  const drivers::RobotState& s = robot_.state();
+  for (std::uint32_t j = 0; j < joints_ && j < LEGD_MAX_JOINTS; ++j) {
+    if (s.joints[j].age_ticks != 0) return false;
+  }
+  return s.imu.age_ticks == 0;
+}
+
+void DaemonCore::read_inputs(std::uint64_t /*tick*/) noexcept {
+  const drivers::RobotState& s = robot_.state();
+  for (std::uint32_t j = 0; j < joints_ && j < LEGD_MAX_JOINTS; ++j) {
+    const drivers::JointSignal& js = s.joints[j];
+    q_[j] = js.age_ticks == drivers::kNeverReceived ? std::nan("") : js.state.position;
+    dq_[j] = js.state.velocity;
+    tau_[j] = js.state.torque;
+    ages_[j] = js.age_ticks;
+    status_[j] = js.state.status;
+    if (js.age_ticks != 0) ++totals_.replies_missing;
+    record_.q[j] = q_[j];
+    record_.dq[j] = dq_[j];
+    record_.tau[j] = tau_[j];
+    record_.temperature[j] = js.state.temperature;
+    record_.drive_status[j] = js.state.status;
+    record_.drive_mode[j] = static_cast<std::uint8_t>(js.state.mode);
+    record_.age_ticks[j] = js.age_ticks;
+  }
+  if (s.imu.age_ticks != 0) ++totals_.replies_missing;
+  for (int i = 0; i < 4; ++i) record_.imu_quat_WI[static_cast<std::size_t>(i)] = s.imu.state.quaternion[static_cast<std::size_t>(i)];
+  record_.imu_omega_I = s.imu.state.angular_velocity;
+  record_.imu_accel_I = s.imu.state.linear_acceleration;
+  record_.imu_age_ticks = s.imu.age_ticks;
+  record_.imu_status = s.imu.state.status;
+  record_.replies_missing = totals_.replies_missing;
+}
+
+void DaemonCore::run_estimator(std::uint64_t tick) noexcept {
+  const drivers::RobotState& s = robot_.state();
+  const bool imu_ok = s.imu.age_ticks == 0 &&
+                      (s.imu.state.status & proto::imu_status::kOrientationInvalid) == 0;
+  bool joints_ok = true;
+  for (std::uint32_t j = 0; j < joints_ && j < LEGD_MAX_JOINTS; ++j) {
+    joints_ok = joints_ok && s.joints[j].age_ticks != drivers::kNeverReceived;
+    est_in_.q[j] = q_[j];
+    est_in_.dq[j] = dq_[j];
+    tau12_[j] = tau_[j];
+  }
+  const auto& iq = s.imu.state.quaternion;
+  est_in_.quat_WI = Eigen::Vector4d(iq[0], iq[1], iq[2], iq[3]);
+  est_in_.omega_I = Eigen::Vector3d(s.imu.state.angular_velocity[0], s.imu.state.angular_velocity[1],
+                                    s.imu.state.angular_velocity[2]);
+  est_in_.accel_I = Eigen::Vector3d(s.imu.state.linear_acceleration[0],
+                                    s.imu.state.linear_acceleration[1],
+                                    s.imu.state.linear_acceleration[2]);
+  if (!imu_ok || !joints_ok) {
+    ++totals_.estimator_rejected;
+    return;  // nothing new to fuse; the estimate stays (and ages)
+  }
+  // Contact: in CONTROL the controller's plan of the previous tick (its gait knows which
+  // foot swings; a lightly loaded stance foot of a three-legged stance is still planted,
+  // which a force threshold does not see); outside CONTROL the detector, from the joint
+  // torques (lying, standing up, sitting down: feet come and go with the load).
+  const Eigen::Vector4d quat_WB = estimator_.initialized() ? estimator_.output().quat_WB : est_in_.quat_WI;
+  detector_.update(est_in_.q, tau12_, quat_WB);
+  int stance_feet = 0;
+  for (std::size_t f = 0; f < estimator::kNumLegs; ++f) {
+    const double p = have_plan_ ? (planned_stance_[f] != 0 ? 1.0 : 0.0) : detector_.stance_probability()[f];
+    est_in_.stance[f] = p;
+    stance_feet += p >= 0.5 ? 1 : 0;
+  }
+  // Start (or restart) only with the robot on at least three feet, so that the height
+  // comes from feet on the ground, not from a body lying on its belly.
+  if (!estimator_started_ && stance_feet < 3) return;
+  est_in_.dt = estimator_started_ ? static_cast<double>(tick - last_estimator_tick_) * period_s_ : period_s_;
+  if (estimator_.update(est_in_)) {
+    estimator_started_ = true;
+    last_estimator_tick_ = tick;
+  } else {
+    ++totals_.estimator_rejected;
+  }
+}
+
+void DaemonCore::fill_plugin_state(std::uint64_t tick) noexcept {
+  legd_robot_state& st = plugin_state_;
+  const drivers::RobotState& s = robot_.state();
+  st.tick = tick;
+  for (std::uint32_t j = 0; j < joints_ && j < LEGD_MAX_JOINTS; ++j) {
+    st.q[j] = std::isfinite(q_[j]) ? q_[j] : 0.0;
+    st.dq[j] = dq_[j];
+    st.tau[j] = tau_[j];
+    st.joint_age_ticks[j] = ages_[j];
+    st.joint_valid[j] = ages_[j] <= fault_limits_.max_reply_age_ticks ? 1 : 0;
+  }
+  for (std::size_t i = 0; i < 4; ++i) st.imu.q_WI[i] = s.imu.state.quaternion[i];
+  for (std::size_t i = 0; i < 3; ++i) {
+    st.imu.omega_I[i] = s.imu.state.angular_velocity[i];
+    st.imu.a_I[i] = s.imu.state.linear_acceleration[i];
+  }
+  st.imu.age_ticks = s.imu.age_ticks;
+  st.imu.valid = s.imu.age_ticks != drivers::kNeverReceived ? 1 : 0;
+
+  const estimator::EstimatorOutput& e = estimator_.output();
+  st.base.valid = (estimator_started_ && e.valid) ? 1 : 0;
+  for (int i = 0; i < 3; ++i) {
+    st.base.p_WB[i] = e.p_WB[i];
+    st.base.v_WB[i] = e.v_WB[i];
+    st.base.omega_B[i] = e.omega_B[i];
+  }
+  for (int i = 0; i < 4; ++i) st.base.q_WB[i] = e.quat_WB[i];
+  st.contact.measured_valid = estimator_started_ ? 1 : 0;
+  for (std::size_t f = 0; f < LEGD_NUM_FEET; ++f) st.contact.measured[f] = detector_.contact()[f] ? 1 : 0;
+  st.contact.schedule_valid = 0;
+
+  const VelocityCommand v = hold_.get(tick);
+  st.command.v_x = v.vx;
+  st.command.v_y = v.vy;
+  st.command.yaw_rate = v.yaw_rate;
+  st.command.height_offset = height_offset_;
+  st.command.mode = hold_.fresh(tick) && (v.vx != 0.0 || v.vy != 0.0 || v.yaw_rate != 0.0)
+                        ? LEGD_MODE_WALK
+                        : LEGD_MODE_STAND;
+
+  // Telemetry copy of the estimate.
+  record_.base_valid = st.base.valid != 0;
+  for (std::size_t i = 0; i < 3; ++i) {
+    record_.p_WB[i] = e.p_WB[static_cast<Eigen::Index>(i)];
+    record_.v_WB[i] = e.v_WB[static_cast<Eigen::Index>(i)];
+    record_.omega_B[i] = e.omega_B[static_cast<Eigen::Index>(i)];
+    record_.covariance_diag[i] = e.covariance_diagonal[static_cast<Eigen::Index>(i)];
+    record_.covariance_diag[6 + i] = e.covariance_diagonal[static_cast<Eigen::Index>(3 + i)];
+    record_.covariance_diag[3 + i] = 0.0;  // orientation comes from the IMU: not filtered here
+  }
+  for (std::size_t i = 0; i < 4; ++i) record_.quat_WB[i] = e.quat_WB[static_cast<Eigen::Index>(i)];
+  for (std::size_t f = 0; f < LEGD_NUM_FEET; ++f) {
+    record_.contact[f] = est_in_.stance[f] >= 0.5 ? 1 : 0;
+    record_.contact_probability[f] = static_cast<float>(est_in_.stance[f]);
+  }
+}
+
+void DaemonCore::apply_param(const IntakeRequest& r, std::uint64_t tick) noexcept {
+  AckRecord a;
+  a.tick = tick;
+  a.utime_us = record_.utime_us;
+  a.request_id = r.request_id;
+  a.request_utime = r.utime;
+  a.is_set = r.kind == IntakeKind::kParamSet;
+  a.all_params = r.all_params;
+  const auto specs = params_.all();
+  std::uint32_t table_index = 0;
+  bool found = r.all_params;
+  for (std::uint32_t i = 0; i < specs.size() && !found; ++i) {
+    if (specs[i].owner == r.owner && specs[i].index == r.param_index) {
+      table_index = i;
+      found = true;
+    }
+  }
+  a.table_index = table_index;
+  if (!found) {
+    a.ok = false;
+    a.status = LEGD_STATUS_INVALID_ARGUMENT;
+  } else if (r.all_params) {
+    a.ok = true;
+  } else if (r.owner == ParamOwner::kDaemon) {
+    const auto which = static_cast<DaemonParam>(r.param_index);
+    if (a.is_set) {
+      if (which == DaemonParam::kHeightOffset) height_offset_ = r.value;
+      if (which == DaemonParam::kCommandTimeout) hold_.set_timeout(ticks_of(r.value, period_s_));
+    }
+    a.value = which == DaemonParam::kHeightOffset ? height_offset_
+                                                   : static_cast<double>(hold_.timeout()) * period_s_;
+    a.ok = true;
+  } else if (controller_) {
+    controller::Status st = LEGD_STATUS_OK;
+    if (a.is_set) st = controller_->set_param(r.param_index, r.value);
+    double v = 0.0;
+    (void)controller_->get_param(r.param_index, v);
+    a.value = v;
+    a.ok = st == LEGD_STATUS_OK;
+    a.status = st;
+  } else {
+    a.ok = false;
+    a.status = LEGD_STATUS_BAD_STATE;
+  }
+  if (!acks_.try_push(a)) ++totals_.acks_dropped;
+}
+
+void DaemonCore::apply_requests(std::uint64_t tick) noexcept {
+  IntakeRequest r;
+  while (intake_.try_pop(r)) {
+    if (r.kind == IntakeKind::kMode) {
+      const Refusal why = safety_.request_raw(r.mode, r.request_id);
+      // MODE_CONTROL carries the walking velocity, also when already in CONTROL.
+      if (r.mode == static_cast<std::uint8_t>(Request::kControl) &&
+          (why == Refusal::kNone || why == Refusal::kAlreadyInState)) {
+        hold_.set({r.vx, r.vy, r.yaw_rate}, tick);
+      } else if (why == Refusal::kNone) {
+        hold_.clear();  // any other accepted transition forgets the velocity
+      }
+    } else {
+      apply_param(r, tick);
+    }
+  }
+}
+
+void DaemonCore::choose_commands() noexcept {
+  const SafetyOutput& o = safety_.output();
+  if (o.state == State::kControl && record_.controller_ran) {
+    for (std::uint32_t j = 0; j < joints_ && j < LEGD_MAX_JOINTS; ++j) {
+      drivers::JointCommand& c = commands_[j];
+      // The validator let a solver's rounding at the limit through (1e-9 relative); the
+      // drivers take the limit exactly, so that rounding is snapped to it. Nothing
+      // further over the limit gets here.
+      const double limit = validator_.limits().torque_limit[j];
+      if (std::abs(out_.tau[j]) > limit) out_.tau[j] = std::copysign(limit, out_.tau[j]);
+      if (out_.joint_mode[j] == LEGD_JOINT_MODE_IMPEDANCE) {
+        c = {proto::Mode::kJointImpedance, out_.tau[j], out_.q_des[j], out_.dq_des[j], out_.kp[j], out_.kd[j]};
+      } else {
+        c = {proto::Mode::kTorque, out_.tau[j], 0.0, 0.0, 0.0, 0.0};
+      }
+    }
+    return;
+  }
+  for (std::uint32_t j = 0; j < joints_ && j < LEGD_MAX_JOINTS; ++j) {
+    const JointSetpoint& s = o.joints[j];
+    commands_[j] = {static_cast<proto::Mode>(s.mode), s.torque, s.position, s.velocity, s.kp, s.kd};
+  }
+}
+
+void DaemonCore::send_and_record(std::uint64_t tick) noexcept {
+  choose_commands();
+  drivers::CommandResult res = robot_.send_commands({commands_.data(), joints_});
+  if (!res.ok() && safety_.state() == State::kControl) {
+    // The plugin's output passed our checks but not the drivers' (e.g. a q_des beyond
+    // the position limits): nothing went out; damp from this very tick.
+    ++totals_.commands_refused;
+    safety_.fault(Fault::kValidationFailed, static_cast<std::int16_t>(res.joint),
+                  1000 + static_cast<std::int32_t>(res.error));
+    record_.controller_ran = false;
+    choose_commands();
+    res = robot_.send_commands({commands_.data(), joints_});
+  }
+  if (!res.ok()) ++totals_.commands_refused;
+  record_.commands_sent = res.ok();
+  const auto sent = robot_.last_commands();
+  for (std::uint32_t j = 0; j < joints_ && j < sent.size(); ++j) {
+    record_.cmd_mode[j] = static_cast<std::uint8_t>(sent[j].mode);
+    record_.cmd_tau[j] = sent[j].torque;
+    record_.cmd_q[j] = sent[j].position;
+    record_.cmd_dq[j] = sent[j].velocity;
+    record_.cmd_kp[j] = sent[j].kp;
+    record_.cmd_kd[j] = sent[j].kd;
+  }
+  record_.tick = tick;
+  record_.state = safety_.state();
+  record_.armed = safety_.armed();
+  record_.events_dropped = safety_.events_dropped();
+  record_.estimator_rejected = totals_.estimator_rejected;
+  record_.telemetry_dropped = totals_.telemetry_dropped;
+  if (!telemetry_.try_push(record_)) ++totals_.telemetry_dropped;
+}
+
+void DaemonCore::end_tick(const LoopTick& t, std::uint32_t consecutive_overruns) noexcept {
+  const std::uint64_t tick = t.tick;
+  ++totals_.ticks;
+  record_.skipped_periods += t.skipped;
+  read_inputs(tick);
+
+  const FaultScan fs = scan_faults({ages_.data(), joints_}, {status_.data(), joints_},
+                                   consecutive_overruns, fault_limits_);
+  const State before = safety_.state();
+  safety_.begin_tick(tick, {q_.data(), joints_}, fs.faults, fs.joint, fs.detail);
+  apply_requests(tick);
+  if (safety_.state() == State::kStandUp && before != State::kStandUp) {
+    estimator_.reset();  // a fresh start from the feet, not from lying
+    estimator_started_ = false;
+  }
+  if (safety_.state() != State::kControl) have_plan_ = false;
+  run_estimator(tick);
+  fill_plugin_state(tick);
+
+  record_.controller_ran = false;
+  record_.fault_levels = fs.faults;
+  const SafetyOutput& o = safety_.output();
+  if (o.run_controller) {
+    controller::Status st = LEGD_STATUS_BAD_STATE;
+    if (controller_) {
+      st = LEGD_STATUS_OK;
+      if (o.activate_controller) {
+        validator_.reset({tau_.data(), joints_});
+        if (controller_->state() == controller::Lifecycle::kActive) (void)controller_->deactivate();
+        st = controller_->activate(plugin_state_);
+      }
+      if (st == LEGD_STATUS_OK) st = controller_->update(plugin_state_, out_);
+    }
+    if (st != LEGD_STATUS_OK) {
+      ++totals_.plugin_failures;
+      safety_.fault(Fault::kPluginError, -1, st);
+    } else {
+      const ValidationResult vr = validator_.validate(out_, {q_.data(), joints_}, {dq_.data(), joints_});
+      if (!vr.ok()) {
+        ++totals_.validation_failures;
+        safety_.fault(Fault::kValidationFailed, static_cast<std::int16_t>(vr.joint), vr.code());
+      } else {
+        record_.controller_ran = true;
+        record_.status = out_.status;
+        for (std::size_t f = 0; f < LEGD_NUM_FEET; ++f) planned_stance_[f] = out_.status.contact[f];
+        have_plan_ = true;
+        ++totals_.control_ticks;
+        const double* e = out_.status.torso_position_error;
+        totals_.torso_position_error_sq += e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+        totals_.torso_height_error_sq += e[2] * e[2];
+        const double* r = out_.status.torso_orientation_error;
+        totals_.torso_orientation_error_sq += r[0] * r[0] + r[1] * r[1] + r[2] * r[2];
+      }
+    }
+  }
+  if (safety_.state() != State::kControl && controller_ &&
+      controller_->state() == controller::Lifecycle::kActive) {
+    (void)controller_->deactivate();
+  }
+  send_and_record(tick);
+}
+
+}  // namespace legd::daemon

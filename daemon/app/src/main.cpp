@@ -1,0 +1,241 @@
+// legd: the daemon. Reads the drives and the IMU over SocketCAN, runs the controller
+// plugin in a fixed-rate loop on absolute CLOCK_MONOTONIC deadlines, sends the torques
+// back and streams telemetry over LCM (docs/daemon.md, "The program").
+//
+//   legd [--config /etc/legd/legd.yaml] [--plugin FILE] [--plugin-config FILE]
+//        [--iface-prefix vcan | --iface can0=vcan0 ...] [--duration S]
+//        [--development-run] [--journal]
+//
+// Stops on SIGINT/SIGTERM: DAMPING for 0.1 s, then exit (the drives' own watchdogs take
+// over from there). Prints the run's figures (FIGURE lines) on exit. Exit status 0 after
+// a clean stop, 1 on a start-up error (the message names the file, key or field), 2 on
+// bad usage.
+#include <pthread.h>
+#include <systemd/sd-daemon.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <cstdio>
+#include <exception>
+#include <map>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "legd/common/logging.hpp"
+#include "legd/config/config.hpp"
+#include "legd/controller/loader.hpp"
+#include "legd/daemon/app/daemon.hpp"
+#include "legd/daemon/app/lcm_bridge.hpp"
+#include "legd/daemon/histogram.hpp"
+#include "legd/daemon/loop_clock.hpp"
+#include "legd/daemon/rt_setup.hpp"
+#include "legd/drivers/robot_interface.hpp"
+#include "legd/drivers/socket_can_bus.hpp"
+#include "legd/dynamics/urdf.hpp"
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+extern "C" void on_signal(int) { g_stop.store(true); }
+
+struct Options {
+  std::string config = "/etc/legd/legd.yaml";
+  std::string plugin;
+  std::string plugin_config;
+  std::string iface_prefix;
+  std::vector<std::string> ifaces;
+  double duration = 0.0;
+  bool development_run = false;
+  bool journal = false;
+};
+
+struct RunStats {
+  legd::daemon::LatencyHistogram latency;   // wake-up minus deadline [ns]
+  legd::daemon::LatencyHistogram duration;  // SYNC to commands sent (wake-up to end of tick) [ns]
+  legd::daemon::LatencyHistogram period;    // wake-up to wake-up [ns]
+  std::uint64_t overruns = 0;
+  std::uint64_t missed = 0;
+  std::uint64_t incomplete = 0;  // ticks that hit the reply deadline
+};
+
+void figure(const char* name, double value, const char* unit) {
+  std::printf("FIGURE %s %.6g %s\n", name, value, unit);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Options o;
+  CLI::App app{"legd: the 400 Hz whole-body control daemon (docs/daemon.md)"};
+  app.add_option("--config", o.config, "legd.yaml")->check(CLI::ExistingFile);
+  app.add_option("--plugin", o.plugin, "controller plugin (overrides controller.plugin)");
+  app.add_option("--plugin-config", o.plugin_config, "the plugin's YAML (overrides controller.config)");
+  app.add_option("--iface-prefix", o.iface_prefix, "bus i uses interface <prefix><i> (e.g. vcan)");
+  app.add_option("--iface", o.ifaces, "bus=interface, e.g. can0=vcan0 (repeatable)");
+  app.add_option("--duration", o.duration, "stop after this many seconds (0: until a signal)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_flag("--development-run", o.development_run,
+               "arm the drives even if the real-time set-up fails (as loop.development_run)");
+  app.add_flag("--journal", o.journal, "log for systemd's journal (no timestamps)");
+  CLI11_PARSE(app, argc, argv);
+
+  using namespace legd;
+  try {
+    config::Config cfg = config::load_config(o.config);
+    init_logging("legd", cfg.logging.level, o.journal);
+    auto log = logger("legd");
+    if (!o.plugin.empty()) cfg.controller.plugin = o.plugin;
+    if (!o.plugin_config.empty()) cfg.controller.config = o.plugin_config;
+    const bool development = cfg.loop.development_run || o.development_run;
+
+    // Buses: config names, interfaces from the config or the command line.
+    std::map<std::string, std::string> iface;
+    for (std::size_t i = 0; i < cfg.can.buses.size(); ++i) {
+      iface[cfg.can.buses[i].name] =
+          o.iface_prefix.empty() ? cfg.can.buses[i].interface : o.iface_prefix + std::to_string(i);
+    }
+    for (const std::string& kv : o.ifaces) {
+      const auto eq = kv.find('=');
+      if (eq == std::string::npos || iface.count(kv.substr(0, eq)) == 0) {
+        std::fprintf(stderr, "legd: --iface %s: expected <bus>=<interface> with a bus of %s\n", kv.c_str(),
+                     o.config.c_str());
+        return 2;
+      }
+      iface[kv.substr(0, eq)] = kv.substr(eq + 1);
+    }
+    std::vector<drivers::SocketCanBus> buses;
+    buses.reserve(cfg.can.buses.size());
+    for (const auto& b : cfg.can.buses) {
+      drivers::SocketCanOptions so;
+      so.fd = b.fd;
+      buses.emplace_back(iface.at(b.name), so);
+    }
+    std::vector<drivers::CanBus*> bus_ptrs;
+    for (auto& b : buses) bus_ptrs.push_back(&b);
+    drivers::RobotInterface robot(cfg, bus_ptrs);
+
+    const dynamics::Model model = dynamics::model_from_urdf_file(cfg.robot.urdf.string());
+    const legd_robot_info info = daemon::robot_info_from(cfg);
+    auto ctrl = controller::make_controller(cfg.controller.plugin, cfg.controller.config, info);
+    log->info("controller {} {} from {}", ctrl->plugin().name(), ctrl->plugin().version(),
+              cfg.controller.plugin.string());
+
+    daemon::DaemonCore core(cfg, robot, model, std::move(ctrl));
+    daemon::LcmBridge bridge(core, cfg);
+
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+
+    RunStats stats;
+    std::atomic<bool> rt_ready{false};
+    std::string rt_report;
+    bool armed = false;
+    daemon::MonotonicClock clock;
+    const std::int64_t reply_deadline_ns = std::chrono::nanoseconds(cfg.loop.reply_deadline).count();
+    const auto rate = static_cast<std::uint64_t>(cfg.loop.rate_hz);
+
+    std::thread rt([&] {
+      const daemon::RtSetupResult r = daemon::setup_realtime(daemon::rt_options_from(cfg.loop));
+      rt_report = r.describe();
+      armed = r.may_arm(development);
+      core.set_armed(armed);
+      daemon::PeriodicLoop loop(clock, cfg.loop.period());
+      rt_ready.store(true);
+      loop.start();
+      std::uint64_t next_window = rate;
+      std::uint64_t stop_tick = 0;
+      bool stopping = false;
+      std::int64_t last_wake = 0;
+      for (;;) {
+        const daemon::LoopTick t = loop.wait();
+        core.begin_tick(t, t.wake_ns / 1000);
+        const std::int64_t deadline = t.deadline_ns + reply_deadline_ns;
+        for (;;) {
+          core.collect();
+          if (core.replies_complete()) break;
+          const std::int64_t now = clock.now_ns();
+          if (now >= deadline) {
+            ++stats.incomplete;
+            break;
+          }
+          clock.sleep_until(std::min(now + 50'000, deadline));
+        }
+        core.end_tick(t, loop.consecutive_overruns());
+        if (loop.finish_tick()) ++stats.overruns;
+        stats.latency.record(t.latency_ns);
+        stats.duration.record(clock.now_ns() - t.wake_ns);
+        if (last_wake != 0) stats.period.record(t.wake_ns - last_wake);
+        last_wake = t.wake_ns;
+        if (t.tick >= next_window) {
+          (void)core.timing().try_push(loop.take_window());
+          next_window = t.tick + rate;
+        }
+        if (!stopping && g_stop.load(std::memory_order_relaxed)) {
+          stopping = true;
+          core.request_damping();  // refused in IDLE and ESTOP, which is what we want
+          stop_tick = t.tick + rate / 10;
+        }
+        if (stopping && t.tick >= stop_tick) break;
+      }
+      stats.missed = loop.missed_periods();
+    });
+    while (!rt_ready.load()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    for (const auto& line : {rt_report}) log->info("real-time set-up:\n{}", line);
+    if (!armed) {
+      log->error("real-time set-up incomplete and not a development run: the drives stay off "
+                 "(every request but IDLE is refused)");
+    }
+    bridge.start();
+    sd_notify(0, "READY=1");
+    log->info("running at {} Hz on {} buses; LCM {}", cfg.loop.rate_hz, buses.size(), cfg.lcm.url);
+
+    const auto start = std::chrono::steady_clock::now();
+    std::uint64_t last_tick = 0;
+    while (!g_stop.load()) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      const std::uint64_t tick = bridge.counters().last_tick.load();
+      if (tick != last_tick) sd_notify(0, "WATCHDOG=1");  // only while the loop is alive
+      last_tick = tick;
+      if (o.duration > 0.0 &&
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= o.duration) {
+        g_stop.store(true);
+      }
+    }
+    sd_notify(0, "STOPPING=1");
+    rt.join();
+    bridge.stop();
+
+    const daemon::RunTotals& tot = core.totals();
+    const double ct = static_cast<double>(std::max<std::uint64_t>(tot.control_ticks, 1));
+    figure("daemon.ticks", static_cast<double>(tot.ticks), "count");
+    figure("daemon.control_ticks", static_cast<double>(tot.control_ticks), "count");
+    figure("daemon.overruns", static_cast<double>(stats.overruns), "count");
+    figure("daemon.missed_periods", static_cast<double>(stats.missed), "count");
+    figure("daemon.replies_incomplete_ticks", static_cast<double>(stats.incomplete), "count");
+    figure("daemon.period.p50", stats.period.percentile(0.50) * 1e-3, "us");
+    figure("daemon.period.p99", stats.period.percentile(0.99) * 1e-3, "us");
+    figure("daemon.wakeup_latency.p50", stats.latency.percentile(0.50) * 1e-3, "us");
+    figure("daemon.wakeup_latency.p99", stats.latency.percentile(0.99) * 1e-3, "us");
+    figure("daemon.wakeup_latency.p999", stats.latency.percentile(0.999) * 1e-3, "us");
+    figure("daemon.tick_duration.p50", stats.duration.percentile(0.50) * 1e-3, "us");
+    figure("daemon.tick_duration.p99", stats.duration.percentile(0.99) * 1e-3, "us");
+    figure("daemon.tick_duration.p999", stats.duration.percentile(0.999) * 1e-3, "us");
+    figure("daemon.torso_position_error_rms", std::sqrt(tot.torso_position_error_sq / ct) * 1e3, "mm");
+    figure("daemon.torso_height_error_rms", std::sqrt(tot.torso_height_error_sq / ct) * 1e3, "mm");
+    figure("daemon.plugin_failures", static_cast<double>(tot.plugin_failures), "count");
+    figure("daemon.validation_failures", static_cast<double>(tot.validation_failures), "count");
+    figure("daemon.telemetry_dropped", static_cast<double>(tot.telemetry_dropped), "count");
+    figure("daemon.lcm_published", static_cast<double>(bridge.counters().published.load()), "count");
+    figure("daemon.requests_refused", static_cast<double>(bridge.counters().requests_refused.load()), "count");
+    std::fflush(stdout);
+    log->info("stopped in {} after {} ticks", daemon::state_name(core.safety().state()), tot.ticks);
+    return 0;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "legd: %s\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,13 @@
+# Tests of daemon/app (the daemon's tick and its telemetry). Host-only: in-memory buses.
+if(NOT TARGET legd::daemon_app OR NOT TARGET legd::sim_can OR NOT TARGET impedance_qp)
+  return()
+endif()
+legd_add_controller_plugin(test_plugin_hold_fault SOURCES plugins/hold_fault.cpp)
+
+legd_add_test(test_daemon_sim SOURCES daemon_sim_test.cpp
+  LIBS legd::daemon_app legd::sim_can legd::sim legd::dynamics_urdf legd::test_support
+  LABELS daemon TIMEOUT 600)
+target_compile_definitions(test_daemon_sim PRIVATE
+  LEGD_TEST_IMPEDANCE_QP="$<TARGET_FILE:impedance_qp>"
+  LEGD_TEST_HOLD_FAULT="$<TARGET_FILE:test_plugin_hold_fault>")
+add_dependencies(test_daemon_sim impedance_qp test_plugin_hold_fault)

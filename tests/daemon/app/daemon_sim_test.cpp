@@ -1,0 +1,245 @@
+// The daemon's tick with the simulated robot on in-memory buses (sim_harness.hpp): the
+// whole stack but the clock and LCM, deterministic, in one process.
+//   - stand up from lying, stand, walk, sit down with impedance_qp and the estimator in
+//     the loop (estimation error against the simulator's truth, printed as figures)
+//   - a silent drive: DAMPING within 10 ms, the joint named in the event
+//   - a plugin output with NaN / over the torque limit / a failed update: nothing of it
+//     is sent, DAMPING in the same tick
+//   - no heap allocation in any part of the tick
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+
+#include "legd/testing/alloc_counter.hpp"
+#include "legd/testing/paths.hpp"
+#include "sim_harness.hpp"
+
+namespace legd {
+namespace {
+
+using daemon::EventCode;
+using daemon::Request;
+using daemon::State;
+
+// LEGD_TEST_CONFIG in the environment: another legd.yaml (e.g. to try other limits).
+const config::Config& cfg() {
+  static const config::Config c = config::load_config(
+      std::getenv("LEGD_TEST_CONFIG") != nullptr ? std::filesystem::path(std::getenv("LEGD_TEST_CONFIG"))
+                                                 : testing::source_path("config/legd.yaml"));
+  return c;
+}
+
+// LEGD_TEST_IMPEDANCE_QP in the environment runs the tests against another build of it.
+const char* const kImpedanceQp =
+    std::getenv("LEGD_TEST_IMPEDANCE_QP") != nullptr ? std::getenv("LEGD_TEST_IMPEDANCE_QP") : LEGD_TEST_IMPEDANCE_QP;
+constexpr const char* kHoldFault = LEGD_TEST_HOLD_FAULT;
+
+std::string impedance_config() {
+  if (const char* p = std::getenv("LEGD_TEST_IMPEDANCE_QP_CONFIG")) return p;
+  return testing::source_path("controllers/impedance_qp/impedance_qp.yaml").string();
+}
+
+int ticks_of(double s) { return static_cast<int>(std::lround(s / 0.0025)); }
+
+// Runs until `state` (or `max_ticks`); returns the ticks it took, -1 if never (and
+// prints the events on the way, to say why).
+int run_until(testing::DaemonSim& d, State state, int max_ticks) {
+  std::vector<daemon::EventRecord> seen;
+  for (int k = 1; k <= max_ticks; ++k) {
+    d.tick();
+    for (const auto& e : d.drain()) seen.push_back(e);
+    if (d.core().safety().state() == state) return k;
+  }
+  for (const auto& e : seen) std::printf("event at tick %llu: %s\n", static_cast<unsigned long long>(e.tick), daemon::describe(e).c_str());
+  return -1;
+}
+
+bool has_event(const std::vector<daemon::EventRecord>& ev, EventCode code) {
+  for (const auto& e : ev)
+    if (e.code == code) return true;
+  return false;
+}
+
+// Stand up from lying: DAMPING, STAND_UP, then CONTROL after the interpolation.
+void stand_up(testing::DaemonSim& d) {
+  for (int k = 0; k < 40; ++k) d.tick();  // the first replies come in
+  ASSERT_TRUE(d.request(Request::kDamping));
+  ASSERT_EQ(run_until(d, State::kDamping, 4), 1);
+  ASSERT_TRUE(d.request(Request::kStandUp));
+  const int n = run_until(d, State::kControl, ticks_of(cfg().daemon.stand_up_duration) + 10);
+  ASSERT_GT(n, 0) << "never reached CONTROL; state " << daemon::state_name(d.core().safety().state());
+}
+
+TEST(DaemonSim, StandsUpWalksAndSitsDownWithTheEstimatorInTheLoop) {
+  testing::DaemonSim d(cfg(), kImpedanceQp, impedance_config());
+  const double lying_z = d.robot().truth().p_WB.z();
+  stand_up(d);
+  // Stand 2 s.
+  for (int k = 0; k < ticks_of(2.0); ++k) {
+    d.tick();
+    const auto ev = d.drain();
+    ASSERT_TRUE(ev.empty()) << "tick " << k << ": " << daemon::describe(ev.front());
+  }
+  const double stand_z = d.robot().truth().p_WB.z();
+  EXPECT_GT(stand_z, lying_z + 0.25) << "the torso is up";
+  const Eigen::Vector3d start = d.robot().truth().p_WB;
+
+  // Walk 12 s at 0.1 m/s, the command renewed at 20 Hz as a teleop would.
+  double v_sq = 0.0, vz_sq = 0.0, p_z_sq = 0.0, max_step = 0.0;
+  int n = 0;
+  auto prev = d.core().last_record().cmd_tau;
+  const int walk = ticks_of(12.0);
+  for (int k = 0; k < walk; ++k) {
+    if (k % 20 == 0) {
+      ASSERT_TRUE(d.request(Request::kControl, 0.1, 0.0, 0.0, 100 + k));
+    }
+    d.tick();
+    const auto ev = d.drain();
+    ASSERT_TRUE(ev.empty()) << "tick " << k << ": " << daemon::describe(ev.front());
+    ASSERT_EQ(d.core().safety().state(), State::kControl) << "tick " << k;
+    const auto& est = d.core().estimator().output();
+    const auto& truth = d.robot().truth();
+    ASSERT_TRUE(est.valid);
+    const auto& tau = d.core().last_record().cmd_tau;
+    for (std::size_t j = 0; j < 12; ++j) max_step = std::max(max_step, std::abs(tau[j] - prev[j]));
+    prev = tau;
+    if (k > ticks_of(1.0)) {
+      v_sq += (est.v_WB - truth.v_WB).squaredNorm();
+      vz_sq += std::pow(est.v_WB.z() - truth.v_WB.z(), 2);
+      p_z_sq += std::pow(est.p_WB.z() - truth.p_WB.z(), 2);
+      ++n;
+    }
+  }
+  const Eigen::Vector3d moved = d.robot().truth().p_WB - start;
+  const double v_rms = std::sqrt(v_sq / n);
+  std::printf("FIGURE daemon_sim.walk.distance %.4f m\n", moved.head<2>().norm());
+  std::printf("FIGURE estimator.walk.velocity_error_rms %.4f m/s\n", v_rms);
+  std::printf("FIGURE daemon_sim.walk.max_torque_step %.3f Nm\n", max_step);
+  std::printf("FIGURE estimator.walk.vz_error_rms %.4f m/s\n", std::sqrt(vz_sq / n));
+  std::printf("FIGURE estimator.walk.height_error_rms %.4f m\n", std::sqrt(p_z_sq / n));
+  EXPECT_GT(moved.x(), 0.9) << "12 s at 0.1 m/s";
+  EXPECT_LT(std::abs(moved.y()), 0.15);
+  EXPECT_LT(v_rms, 0.05) << "issue 6: base velocity error RMS while walking < 0.05 m/s";
+  EXPECT_NEAR(d.robot().truth().p_WB.z(), stand_z, 0.03) << "no fall";
+  EXPECT_FALSE(d.robot().truth().base_contact);
+  EXPECT_EQ(d.core().totals().plugin_failures, 0u);
+  EXPECT_EQ(d.core().totals().validation_failures, 0u);
+
+  // Stop (the command times out), then sit down.
+  for (int k = 0; k < ticks_of(1.0); ++k) {
+    d.tick();
+    d.drain();
+  }
+  ASSERT_TRUE(d.request(Request::kSitDown));
+  const int sit = run_until(d, State::kDamping, ticks_of(cfg().daemon.sit_down_duration) + 10);
+  ASSERT_GT(sit, 0);
+  for (int k = 0; k < ticks_of(1.0); ++k) d.tick();
+  EXPECT_LT(d.robot().truth().p_WB.z(), lying_z + 0.05) << "back on its belly";
+  std::printf("FIGURE daemon_sim.control_ticks %llu count\n",
+              static_cast<unsigned long long>(d.core().totals().control_ticks));
+}
+
+TEST(DaemonSim, ASilentDriveDampsTheRobotWithin10ms) {
+  testing::DaemonSim d(cfg(), kImpedanceQp, impedance_config());
+  stand_up(d);
+  for (int k = 0; k < ticks_of(0.5); ++k) d.tick();
+  d.drain();
+  sim_can::NodeFaults silent;
+  silent.silent_from_tick = d.sim().tick() + 1;  // its next reply never comes
+  d.sim().set_drive_faults(5, silent);
+  int k = 0;
+  std::vector<daemon::EventRecord> ev;
+  for (; k < 40 && d.core().safety().state() == State::kControl; ++k) {
+    d.tick();
+    for (const auto& e : d.drain()) ev.push_back(e);
+  }
+  EXPECT_EQ(d.core().safety().state(), State::kDamping);
+  EXPECT_LE(k, 4) << "ticks of 2.5 ms from the first missing reply to DAMPING";
+  ASSERT_FALSE(ev.empty());
+  EXPECT_EQ(ev.front().code, EventCode::kFaultDriveStale);
+  EXPECT_EQ(ev.front().joint, 5);
+  EXPECT_NE(daemon::describe(ev.front()).find("drive stale"), std::string::npos) << daemon::describe(ev.front());
+  std::printf("FIGURE daemon_sim.silent_drive_to_damping %.1f ms\n", k * 2.5);
+  // DAMPING's commands went out to every joint, the silent one included.
+  const auto& r = d.core().last_record();
+  for (std::uint32_t j = 0; j < r.num_joints; ++j) EXPECT_EQ(r.cmd_mode[j], 2u) << j;
+  // And it stays DAMPING when the drive comes back.
+  d.sim().set_drive_faults(5, {});
+  for (int t = 0; t < 100; ++t) d.tick();
+  EXPECT_EQ(d.core().safety().state(), State::kDamping);
+}
+
+class BrokenPlugin : public ::testing::TestWithParam<int> {};
+
+TEST_P(BrokenPlugin, NothingOfItIsSentAndTheRobotDamps) {
+  const int fault = GetParam();
+  testing::DaemonSim d(cfg(), kHoldFault, "");
+  stand_up(d);
+  for (int k = 0; k < 100; ++k) d.tick();
+  d.drain();
+  const auto before = d.core().last_record();
+  ASSERT_EQ(before.state, State::kControl);
+  ASSERT_EQ(before.cmd_mode[0], 4u);  // the plugin's joint impedance
+  ASSERT_TRUE(d.set_param("controller/fault", fault));
+  d.tick();  // applied at this tick boundary: this tick's output is broken
+  const auto ev = d.drain();
+  const auto& r = d.core().last_record();
+  EXPECT_EQ(r.state, State::kDamping);
+  EXPECT_FALSE(r.controller_ran);
+  for (std::uint32_t j = 0; j < r.num_joints; ++j) {
+    EXPECT_EQ(r.cmd_mode[j], 2u) << "joint " << j << ": damping, not the plugin's output";
+    EXPECT_TRUE(std::isfinite(r.cmd_tau[j]));
+    EXPECT_LE(std::abs(r.cmd_tau[j]), 40.0);
+  }
+  ASSERT_EQ(d.acks().size(), 1u);
+  EXPECT_TRUE(d.acks()[0].ok);
+  EXPECT_EQ(d.acks()[0].value, fault);
+  const EventCode expected = fault == 3 ? EventCode::kFaultPluginError : EventCode::kFaultValidation;
+  EXPECT_TRUE(has_event(ev, expected));
+  if (fault == 1) {
+    EXPECT_EQ(ev.back().detail, 3 * 256 + 4) << daemon::describe(ev.back());  // not finite, joint 4
+  }
+  if (fault == 2) {
+    EXPECT_EQ(ev.back().detail, 5 * 256 + 7) << daemon::describe(ev.back());  // torque limit, joint 7
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Faults, BrokenPlugin, ::testing::Values(1, 2, 3));
+
+TEST(DaemonSim, NotArmedKeepsTheDrivesOff) {
+  testing::DaemonSim d(cfg(), kHoldFault, "");
+  d.core().set_armed(false);
+  for (int k = 0; k < 10; ++k) d.tick();
+  ASSERT_TRUE(d.request(Request::kDamping, 0, 0, 0, 9));
+  d.tick();
+  const auto ev = d.drain();
+  EXPECT_EQ(d.core().safety().state(), State::kIdle);
+  ASSERT_FALSE(ev.empty());
+  EXPECT_EQ(ev.back().refusal, daemon::Refusal::kNotArmed);
+  for (std::uint32_t j = 0; j < 12; ++j) EXPECT_EQ(d.core().last_record().cmd_mode[j], 0u);
+}
+
+TEST(DaemonSim, TheWholeTickAllocatesNothing) {
+  testing::DaemonSim d(cfg(), kImpedanceQp, impedance_config());
+  stand_up(d);
+  std::size_t allocations = 0;
+  // Standing, walking (swing phases, QP changes), parameter sets, a velocity command
+  // timing out, then a fault and DAMPING: every path of the tick.
+  for (std::uint64_t k = 0; k < 2000; ++k) {
+    if (k % 20 == 0 && k < 1400) d.request(Request::kControl, 0.1, 0.0, 0.05, static_cast<std::int64_t>(k));
+    if (k == 500) d.set_param("daemon/height_offset", 0.01);
+    if (k == 600) d.set_param("controller/torso.kp_z", 900.0);
+    if (k == 1800) d.request(Request::kDamping);
+    d.tick(&allocations);
+    d.drain();
+  }
+  EXPECT_EQ(d.core().safety().state(), State::kDamping);
+  EXPECT_GT(d.core().totals().control_ticks, 1500u);
+  EXPECT_EQ(allocations, 0u);
+}
+
+}  // namespace
+}  // namespace legd

@@ -1,0 +1,126 @@
+#pragma once
+// The daemon's tick (DaemonCore) and the simulated robot behind our CAN protocol
+// (SimCanRobot), connected by in-memory buses in one process and one thread: no clock,
+// no sockets, no LCM. Each tick: the core sends SYNC, the simulated robot steps the
+// physics one period and answers, the core collects and runs the rest of its tick.
+// Deterministic: the same commands give the same run. For tests and the tick benchmark.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "legd/config/config.hpp"
+#include "legd/controller/loader.hpp"
+#include "legd/daemon/app/daemon.hpp"
+#include "legd/drivers/in_memory_bus.hpp"
+#include "legd/drivers/robot_interface.hpp"
+#include "legd/dynamics/urdf.hpp"
+#include "legd/sim/sim_robot.hpp"
+#include "legd/sim_can/sim_can_robot.hpp"
+#include "legd/testing/alloc_counter.hpp"
+
+namespace legd::testing {
+
+class DaemonSim {
+ public:
+  /// `plugin`: path of a controller plugin; `plugin_config` its YAML ("" for none).
+  DaemonSim(const config::Config& config, const std::string& plugin, const std::string& plugin_config,
+            bool lying = true)
+      : config_(config) {
+    robot_ = std::make_unique<sim::SimRobot>(sim::sim_config_from(config_));
+    robot_->reset(lying ? robot_->lying_state() : robot_->standing_state());
+    for (std::size_t b = 0; b < config_.can.buses.size(); ++b) {
+      auto [host, devices] = drivers::make_in_memory_bus_pair();
+      host_.push_back(std::move(host));
+      devices_.push_back(std::move(devices));
+    }
+    for (auto& bus : host_) host_ptrs_.push_back(&bus);
+    for (auto& bus : devices_) device_ptrs_.push_back(&bus);
+    interface_ = std::make_unique<drivers::RobotInterface>(config_, host_ptrs_);
+    sim_ = std::make_unique<sim_can::SimCanRobot>(config_, *robot_, device_ptrs_);
+    model_ = std::make_unique<dynamics::Model>(dynamics::model_from_urdf_file(config_.robot.urdf.string()));
+    const legd_robot_info info = daemon::robot_info_from(config_);
+    core_ = std::make_unique<daemon::DaemonCore>(config_, *interface_, *model_,
+                                                 controller::make_controller(plugin, plugin_config, info));
+  }
+
+  double period() const { return static_cast<double>(config_.loop.period().count()) * 1e-9; }
+
+  /// One whole tick. With `core_allocations`, adds the heap allocations the daemon's
+  /// calls made (the simulated robot's are not the daemon's).
+  void tick(std::size_t* core_allocations = nullptr) {
+    daemon::LoopTick t;
+    t.tick = tick_;
+    {
+      AllocationCounter c;
+      core_->begin_tick(t, static_cast<std::int64_t>(tick_) * 2500);
+      if (core_allocations != nullptr) *core_allocations += c.allocations();
+    }
+    sim_->serve();
+    {
+      AllocationCounter c;
+      core_->collect();
+      core_->end_tick(t, 0);
+      if (core_allocations != nullptr) *core_allocations += c.allocations();
+    }
+    ++tick_;
+  }
+
+  /// A mode request as the LCM thread would queue it (already checked).
+  bool request(daemon::Request r, double vx = 0.0, double vy = 0.0, double yaw_rate = 0.0,
+               std::int64_t id = 1) {
+    daemon::IntakeRequest q;
+    q.kind = daemon::IntakeKind::kMode;
+    q.mode = static_cast<std::uint8_t>(r);
+    q.request_id = id;
+    q.vx = vx;
+    q.vy = vy;
+    q.yaw_rate = yaw_rate;
+    return core_->intake().try_push(q);
+  }
+  /// A parameter change by table name (as the LCM thread would queue it).
+  bool set_param(const std::string& name, double value, std::int64_t id = 1) {
+    const daemon::ParamSpec* p = core_->params().find(name);
+    if (p == nullptr) return false;
+    daemon::IntakeRequest q;
+    q.kind = daemon::IntakeKind::kParamSet;
+    q.owner = p->owner;
+    q.param_index = p->index;
+    q.value = value;
+    q.request_id = id;
+    return core_->intake().try_push(q);
+  }
+
+  /// Empties the telemetry, ack and timing rings (the telemetry thread's job).
+  std::vector<daemon::EventRecord> drain() {
+    daemon::TelemetryRecord r;
+    while (core_->telemetry().try_pop(r)) {
+    }
+    daemon::AckRecord a;
+    while (core_->acks().try_pop(a)) acks_.push_back(a);
+    std::vector<daemon::EventRecord> ev;
+    daemon::EventRecord e;
+    while (core_->events().try_pop(e)) ev.push_back(e);
+    return ev;
+  }
+
+  daemon::DaemonCore& core() { return *core_; }
+  sim::SimRobot& robot() { return *robot_; }
+  sim_can::SimCanRobot& sim() { return *sim_; }
+  const dynamics::Model& model() const { return *model_; }
+  std::uint64_t ticks() const { return tick_; }
+  std::vector<daemon::AckRecord>& acks() { return acks_; }
+
+ private:
+  const config::Config& config_;
+  std::unique_ptr<sim::SimRobot> robot_;
+  std::vector<drivers::InMemoryCanBus> host_, devices_;
+  std::vector<drivers::CanBus*> host_ptrs_, device_ptrs_;
+  std::unique_ptr<drivers::RobotInterface> interface_;
+  std::unique_ptr<sim_can::SimCanRobot> sim_;
+  std::unique_ptr<dynamics::Model> model_;
+  std::unique_ptr<daemon::DaemonCore> core_;
+  std::uint64_t tick_ = 1;
+  std::vector<daemon::AckRecord> acks_;
+};
+
+}  // namespace legd::testing

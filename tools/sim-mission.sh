@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# One mission of the daemon with the simulated robot: run inside tools/vcan-run (vcan0-3
+# and loopback LCM exist). legd-sim answers on the buses, legd drives it, lcm-logger
+# records every LCM message, legd-ctl is the operator:
+#   damp -> stand (STAND_UP from lying, then CONTROL) -> walk -> stand still -> sit -> off
+# Prints the daemon's and the simulator's FIGURE lines, then the mission's own.
+#
+#   tools/sim-mission.sh BUILD_DIR OUT_DIR [WALK_SECONDS] [VX]
+#
+# Exit status 0 when every step reached its mode and the daemon never faulted.
+set -uo pipefail
+build=$1
+out=$2
+walk_s=${3:-10}
+vx=${4:-0.1}
+src=$(cd "$(dirname "$0")/.." && pwd)
+mkdir -p "$out"
+log() { printf 'sim-mission: %s\n' "$*" >&2; }
+
+ctl=$build/tools/lcm/legd-ctl
+plot=$build/tools/lcm/legd-plot
+pids=()
+cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; wait 2>/dev/null; }
+trap cleanup EXIT
+
+"$build/tools/sim_can/legd-sim" --config "$src/config/legd.yaml" --iface-prefix vcan --start lying \
+  >"$out/sim.out" 2>"$out/sim.err" &
+sim=$!
+pids+=("$sim")
+for _ in $(seq 100); do grep -q 'legd-sim: ready' "$out/sim.err" && break; sleep 0.1; done
+grep -q 'legd-sim: ready' "$out/sim.err" || { log "legd-sim did not start:"; cat "$out/sim.err" >&2; exit 1; }
+
+rm -f "$out/legd.lcmlog"
+lcm-logger --quiet "$out/legd.lcmlog" >"$out/logger.out" 2>&1 &
+logger=$!
+pids+=("$logger")
+
+"$build/daemon/app/legd" --config "$src/config/legd.yaml" --iface-prefix vcan \
+  --plugin "$build/controllers/impedance_qp/libimpedance_qp.so" --development-run \
+  >"$out/legd.out" 2>"$out/legd.err" &
+legd=$!
+pids+=("$legd")
+
+status=0
+step() {  # step NAME CTL-ARGS...
+  local name=$1
+  shift
+  log "$name: legd-ctl $*"
+  if ! "$ctl" "$@" >>"$out/ctl.out" 2>&1; then
+    log "$name failed"; tail -n 20 "$out/ctl.out" >&2; status=1; return 1
+  fi
+}
+sleep 1
+step damp --wait-mode damping --timeout 5 damp &&
+  step stand --wait-mode control --timeout 15 stand &&
+  { sleep 2; step walk walk --duration "$walk_s" --vx "$vx"; } &&
+  { sleep 2; step sit --wait-mode damping --timeout 15 sit; }
+sleep 1
+
+kill -TERM "$legd"; wait "$legd"; legd_rc=$?
+kill -TERM "$sim"; wait "$sim"
+kill -TERM "$logger"; wait "$logger" 2>/dev/null
+pids=()
+cat "$out/legd.out"
+grep '^FIGURE' "$out/sim.out"
+[ "$legd_rc" -eq 0 ] || { log "legd exited with $legd_rc:"; tail -n 30 "$out/legd.err" >&2; status=1; }
+if grep -q 'fault:' "$out/ctl.out"; then log "the daemon reported a fault:"; grep 'fault:' "$out/ctl.out" >&2; status=1; fi
+if [ -x "$plot" ] && [ -s "$out/legd.lcmlog" ]; then
+  "$plot" -o "$out/mission" "$out/legd.lcmlog" >"$out/plot.out" 2>&1 || log "legd-plot failed (see $out/plot.out)"
+  grep '^FIGURE' "$out/plot.out"
+fi
+echo "FIGURE mission.ok $((1 - status)) bool"
+log "outputs in $out (legd.lcmlog, legd.err, sim.out, ctl.out, mission.*.csv, mission.png)"
+exit "$status"
