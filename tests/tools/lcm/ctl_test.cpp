@@ -1,0 +1,120 @@
+// legd-ctl, the real binary, against the fake daemon over udpm on loopback (inside
+// tools/netns-run): the mode_command_t fields it publishes, walk's repetition and final
+// zero velocity, --wait-mode reached and timed out, bad input.
+
+#include "daemon_fixture.hpp"
+
+#include <legd/lcm_tools/clock.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+namespace {
+
+using namespace legd::lcm_tools::testing;
+using legd::lcm_tools::monotonic_us;
+using Mode = legd_msgs::mode_command_t;
+using ::testing::HasSubstr;
+
+class LegdCtl : public WithFakeDaemon {
+ protected:
+  static ChildResult ctl(const std::vector<std::string>& args) {
+    return run_tool(LEGD_CTL_EXE, args, kBound);
+  }
+  /// The mode commands received, once `n` have arrived (bounded wait).
+  std::vector<Mode> received(std::size_t n) {
+    daemon_->wait_for([&] { return daemon_->modes().size() >= n; }, std::chrono::seconds(2));
+    return daemon_->modes();
+  }
+};
+
+TEST_F(LegdCtl, EachCommandSendsItsModeOnce) {
+  const std::vector<std::pair<std::string, std::int8_t>> commands = {
+      {"damp", Mode::MODE_DAMPING},   {"idle", Mode::MODE_IDLE},
+      {"stand", Mode::MODE_STAND_UP}, {"sit", Mode::MODE_SIT_DOWN},
+      {"estop", Mode::MODE_ESTOP},    {"clear-estop", Mode::MODE_CLEAR_ESTOP}};
+  std::size_t expected = 0;
+  for (const auto& [word, mode] : commands) {
+    const std::int64_t before = monotonic_us();
+    const auto r = ctl({word});
+    const std::int64_t after = monotonic_us();
+    ASSERT_EQ(r.status, 0) << word << ": " << r.err;
+    const auto modes = received(++expected);
+    ASSERT_EQ(modes.size(), expected) << word;
+    const Mode& m = modes.back();
+    EXPECT_EQ(m.requested_mode, mode) << word;
+    EXPECT_EQ(m.vx, 0.0);
+    EXPECT_EQ(m.vy, 0.0);
+    EXPECT_EQ(m.yaw_rate, 0.0);
+    EXPECT_GE(m.utime, before);  // CLOCK_MONOTONIC in us, while the tool ran
+    EXPECT_LE(m.utime, after);
+    EXPECT_GT(m.request_id, 0);
+    EXPECT_THAT(r.out, HasSubstr("request_id " + std::to_string(m.request_id)));
+  }
+  const auto modes = daemon_->modes();
+  EXPECT_NE(modes[0].request_id, modes[1].request_id);
+}
+
+TEST_F(LegdCtl, WalkRepeatsTheVelocitiesThenStops) {
+  const auto r =
+      ctl({"walk", "--vx", "0.3", "--vy", "-0.1", "--yaw-rate=0.2", "--duration", "0.5"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  // 0.5 s at 20 Hz: commands at 0, 50, ..., 450 ms, then the zero-velocity one.
+  EXPECT_THAT(r.out, HasSubstr("walk: 10 velocity commands"));
+  const auto modes = received(11);
+  ASSERT_EQ(modes.size(), 11U);
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    const Mode& m = modes[i];
+    EXPECT_EQ(m.requested_mode, Mode::MODE_CONTROL) << i;
+    EXPECT_EQ(m.request_id, modes[0].request_id) << i;  // one request, repeated
+    if (i > 0) {
+      EXPECT_GT(m.utime, modes[i - 1].utime) << i;
+    }
+    const bool last = i + 1 == modes.size();
+    EXPECT_EQ(m.vx, last ? 0.0 : 0.3) << i;
+    EXPECT_EQ(m.vy, last ? 0.0 : -0.1) << i;
+    EXPECT_EQ(m.yaw_rate, last ? 0.0 : 0.2) << i;
+  }
+  // Repeated over the duration, not sent in a burst (loose: the machine is shared).
+  EXPECT_GE(modes.back().utime - modes.front().utime, 400'000);
+}
+
+TEST_F(LegdCtl, WaitModeReturnsOnceTheDaemonReportsIt) {
+  const auto r = ctl({"--wait-mode", "stand_up", "--timeout", "5", "stand"});
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("daemon mode STAND_UP"));
+  const auto modes = received(1);
+  ASSERT_FALSE(modes.empty());
+  // The fake daemon's event quotes the request id; legd-ctl prints it.
+  EXPECT_THAT(r.out, HasSubstr("event #1 INFO code 100 daemon/mode: mode STAND_UP (request " +
+                               std::to_string(modes[0].request_id) + ")"));
+}
+
+TEST_F(LegdCtl, WaitModeTimesOutWithStatus1) {
+  daemon_->follow_modes = false;  // stays in DAMPING
+  const auto r = ctl({"--wait-mode", "control", "--timeout", "0.5", "stand"});
+  EXPECT_FALSE(r.timed_out);
+  EXPECT_EQ(r.status, 1);
+  EXPECT_THAT(r.err, HasSubstr("daemon mode not CONTROL within 0.5 s (last seen: DAMPING)"));
+}
+
+TEST_F(LegdCtl, BadInputIsAUsageErrorAndSendsNothing) {
+  expect_usage_errors(
+      LEGD_CTL_EXE,
+      {
+          {{"fly"}, "unknown command 'fly'"},
+          {{}, "no command"},
+          {{"walk", "--vx", "fast", "--duration", "1"}, "--vx: not a number: 'fast'"},
+          {{"walk", "--vx", "0.2"}, "walk needs --duration S"},
+          {{"walk", "--duration", "0"}, "--duration: seconds must be > 0"},
+          {{"stand", "--vx", "0.2"}, "--vx is for walk only"},
+          {{"--wait-mode", "flying", "stand"}, "--wait-mode: unknown daemon mode 'flying'"},
+          {{"--timeout", "2", "stand"}, "--timeout is for --wait-mode"},
+          {{"stand", "now"}, "unexpected argument 'now'"},
+      });
+  EXPECT_TRUE(daemon_->modes().empty());
+}
+
+}  // namespace

@@ -1,0 +1,227 @@
+// legd::lcm_tools without the network: argument parsing, enumeration names, decoding
+// any legd message safely (malformed bytes included) and the summaries and dumps.
+
+#include "encode.hpp"
+
+#include <legd/lcm_tools/args.hpp>
+#include <legd/lcm_tools/messages.hpp>
+#include <legd/lcm_tools/names.hpp>
+#include <legd/lcm_tools/summary.hpp>
+
+#include <legd/lcm/defaults.hpp>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <sstream>
+#include <vector>
+
+namespace {
+
+using namespace legd::lcm_tools;
+using legd::lcm_tools::testing::encode;
+using legd::lcm_tools::testing::kEventSourceLengthOffset;
+using ::testing::HasSubstr;
+using ::testing::ThrowsMessage;
+
+legd_msgs::event_t sample_event() {
+  legd_msgs::event_t e{};
+  e.utime = 1;
+  e.sequence = 7;
+  e.severity = legd_msgs::event_t::SEVERITY_WARNING;
+  e.code = 42;
+  e.source = "drivers/can0/LF_KFE";
+  e.text = "over temperature";
+  return e;
+}
+
+std::vector<const char*> argv_of(const std::vector<const char*>& args) {
+  std::vector<const char*> argv = {"tool"};
+  argv.insert(argv.end(), args.begin(), args.end());
+  return argv;
+}
+
+TEST(LcmToolsArgs, NumbersAreWholeAndFinite) {
+  EXPECT_DOUBLE_EQ(parse_double("-0.25", "x"), -0.25);
+  EXPECT_DOUBLE_EQ(parse_double("1e3", "x"), 1000.0);
+  EXPECT_THAT([] { (void)parse_double("abc", "--vx"); },
+              ThrowsMessage<UsageError>(HasSubstr("--vx: not a number: 'abc'")));
+  EXPECT_THROW((void)parse_double("1.5x", "x"), UsageError);
+  EXPECT_THROW((void)parse_double("", "x"), UsageError);
+  EXPECT_THROW((void)parse_double("nan", "x"), UsageError);
+  EXPECT_THROW((void)parse_double("inf", "x"), UsageError);
+  EXPECT_THROW((void)parse_double("1e999", "x"), UsageError);
+  EXPECT_THROW((void)parse_seconds("0", "--timeout"), UsageError);
+  EXPECT_THROW((void)parse_seconds("-1", "--timeout"), UsageError);
+  EXPECT_EQ(parse_count("12", "--count"), 12);
+  EXPECT_THROW((void)parse_count("0", "--count"), UsageError);
+  EXPECT_THROW((void)parse_count("2.5", "--count"), UsageError);
+}
+
+TEST(LcmToolsArgs, OptionsAnywhereNegativeNumbersArePositional) {
+  double vx = 0.0;
+  double duration = 0.0;
+  bool once = false;
+  std::string url;
+  ArgParser args;
+  args.number("--vx", &vx, "M/S", "");
+  args.seconds("--duration", &duration, "");
+  args.flag("--once", &once, "");
+  args.text("--url", &url, "URL", "");
+  const auto argv = argv_of({"set", "--vx", "-0.5", "name", "-1.5", "--duration=2", "--once",
+                             "--url", "udpm://x", "--", "--not-an-option"});
+  const auto positional = args.parse(static_cast<int>(argv.size()), argv.data());
+  EXPECT_EQ(positional, (std::vector<std::string>{"set", "name", "-1.5", "--not-an-option"}));
+  EXPECT_DOUBLE_EQ(vx, -0.5);
+  EXPECT_DOUBLE_EQ(duration, 2.0);
+  EXPECT_TRUE(once);
+  EXPECT_EQ(url, "udpm://x");
+  EXPECT_TRUE(args.given("--vx"));
+}
+
+TEST(LcmToolsArgs, HelpComesAfterTheLineParsedAndListsTheOptions) {
+  double vx = 0.0;
+  ArgParser args;
+  args.number("--vx", &vx, "M/S", "forward velocity");
+  const auto help = argv_of({"--vx", "1", "--help"});
+  try {
+    (void)args.parse(static_cast<int>(help.size()), help.data());
+    ADD_FAILURE() << "no HelpRequested";
+  } catch (const HelpRequested& h) {
+    EXPECT_EQ(h.options,
+              "  --vx M/S              forward velocity\n"
+              "  -h, --help            this text\n");
+  }
+  const auto bad = argv_of({"--vx", "x", "-h"});
+  EXPECT_THROW((void)args.parse(static_cast<int>(bad.size()), bad.data()), UsageError);
+}
+
+TEST(LcmToolsArgs, BadCommandLinesSayWhy) {
+  const auto parse = [](std::vector<const char*> args) {
+    double vx = 0.0;
+    bool once = false;
+    ArgParser parser;
+    parser.number("--vx", &vx, "M/S", "");
+    parser.flag("--once", &once, "");
+    const auto argv = argv_of(args);
+    (void)parser.parse(static_cast<int>(argv.size()), argv.data());
+  };
+  EXPECT_THAT([&] { parse({"--fast"}); },
+              ThrowsMessage<UsageError>(HasSubstr("unknown option '--fast'")));
+  EXPECT_THAT([&] { parse({"--vx"}); }, ThrowsMessage<UsageError>(HasSubstr("--vx needs a value")));
+  EXPECT_THAT(
+      [&] {
+        parse({"--vx", "fast"});
+      },
+      ThrowsMessage<UsageError>(HasSubstr("not a number")));
+  EXPECT_THAT([&] { parse({"--once=1"}); }, ThrowsMessage<UsageError>(HasSubstr("takes no value")));
+}
+
+TEST(LcmToolsNames, ModesBothWays) {
+  using M = legd_msgs::mode_command_t;
+  EXPECT_EQ(mode_name(M::MODE_CONTROL), "CONTROL");
+  EXPECT_EQ(mode_name(M::MODE_CLEAR_ESTOP), "CLEAR_ESTOP");
+  EXPECT_EQ(mode_name(42), "MODE(42)");
+  EXPECT_EQ(parse_mode("control"), M::MODE_CONTROL);
+  EXPECT_EQ(parse_mode("MODE_STAND_UP"), M::MODE_STAND_UP);
+  EXPECT_EQ(parse_mode("stand"), M::MODE_STAND_UP);
+  EXPECT_EQ(parse_mode("Sit_Down"), M::MODE_SIT_DOWN);
+  EXPECT_EQ(parse_mode("estop"), M::MODE_ESTOP);
+  EXPECT_EQ(parse_mode("running"), std::nullopt);
+  EXPECT_EQ(severity_name(legd_msgs::event_t::SEVERITY_FATAL), "FATAL");
+  EXPECT_EQ(qp_status_name(legd_msgs::controller_status_t::QP_INFEASIBLE), "INFEASIBLE");
+}
+
+TEST(LcmToolsMessages, ChannelAndFingerprintNameTheType) {
+  EXPECT_EQ(channel_type(legd::msgs::channel::kState), "robot_state_t");
+  EXPECT_EQ(channel_type(legd::msgs::channel::kParamAck), "param_ack_t");
+  EXPECT_EQ(channel_type("OTHER"), "");
+  const auto bytes = encode(sample_event());
+  EXPECT_EQ(fingerprint_type(bytes.data(), bytes.size()), "event_t");
+  EXPECT_EQ(fingerprint_type(bytes.data(), 7), "");
+}
+
+TEST(LcmToolsMessages, SummaryOfAGoodMessage) {
+  const auto bytes = encode(sample_event());
+  const auto decoded = summarize_message(legd::msgs::channel::kEvent, bytes.data(), bytes.size());
+  EXPECT_TRUE(decoded.ok);
+  EXPECT_EQ(decoded.type, "event_t");
+  EXPECT_EQ(decoded.summary, "#7 WARNING code 42 drivers/can0/LF_KFE: over temperature");
+  // On a channel that is not legd's, the fingerprint decides.
+  EXPECT_TRUE(summarize_message("MY_COPY", bytes.data(), bytes.size()).ok);
+}
+
+TEST(LcmToolsMessages, MalformedBytesAreRefusedNotThrown) {
+  auto bytes = encode(sample_event());
+  for (std::size_t i = 0; i < 4; ++i) bytes[kEventSourceLengthOffset + i] = 0;  // decode throws
+  const auto decoded = summarize_message(legd::msgs::channel::kEvent, bytes.data(), bytes.size());
+  EXPECT_FALSE(decoded.ok);
+  EXPECT_THAT(decoded.summary, HasSubstr("does not decode as event_t"));
+  std::ostringstream dump;
+  EXPECT_FALSE(print_message(dump, legd::msgs::channel::kEvent, bytes.data(), bytes.size()));
+  EXPECT_THAT(dump.str(), HasSubstr("does not decode"));
+
+  // An event on the state channel is the wrong type there.
+  const auto event = encode(sample_event());
+  EXPECT_FALSE(summarize_message(legd::msgs::channel::kState, event.data(), event.size()).ok);
+  // Truncated, and bytes no type owns.
+  EXPECT_FALSE(summarize_message(legd::msgs::channel::kEvent, event.data(), event.size() - 1).ok);
+  const std::vector<std::uint8_t> junk(16, 0xab);
+  const auto unknown = summarize_message("ELSEWHERE", junk.data(), junk.size());
+  EXPECT_FALSE(unknown.ok);
+  EXPECT_THAT(unknown.summary, HasSubstr("unknown type"));
+}
+
+TEST(LcmToolsSummary, KeyFieldsOfEachTelemetryType) {
+  legd_msgs::robot_state_t state{};
+  state.tick = 1200;
+  state.daemon_mode = legd_msgs::mode_command_t::MODE_CONTROL;
+  state.base_valid = 1;
+  state.base_position[2] = 0.52;
+  state.base_linear_velocity[0] = 0.3;
+  EXPECT_EQ(summary(state),
+            "mode CONTROL tick 1200 p_WB [0.000 0.000 0.520] m v_WB [0.300 0.000 0.000] m/s");
+
+  legd_msgs::loop_timing_t timing{};
+  timing.window_ticks = 400;
+  timing.wakeup_latency_p99_us = 380.0F;
+  timing.tick_duration_p99_us = 120.0F;
+  timing.overrun_count = 3;
+  EXPECT_THAT(summary(timing), HasSubstr("jitter p99 380 us"));
+  EXPECT_THAT(summary(timing), HasSubstr("tick p99 120 us"));
+  EXPECT_THAT(summary(timing), HasSubstr("overruns 3"));
+
+  legd_msgs::param_ack_t ack{};
+  ack.request_id = 9;
+  ack.name = "controller/base_kp_z";
+  ack.reason = "out of range";
+  ack.value = 1200;
+  EXPECT_EQ(summary(ack), "id 9 controller/base_kp_z refused: out of range value 1200");
+
+  legd_msgs::controller_status_t status{};
+  status.qp_status = legd_msgs::controller_status_t::QP_SOLVED;
+  status.qp_iterations = 12;
+  status.contact_state[0] = legd_msgs::controller_status_t::CONTACT_STANCE;
+  EXPECT_THAT(summary(status), HasSubstr("qp SOLVED it 12"));
+  EXPECT_THAT(summary(status), HasSubstr("contacts S---"));  // STANCE, then 3 x SWING
+}
+
+TEST(LcmToolsSummary, DumpHasEveryField) {
+  legd_msgs::joint_command_t command{};
+  command.tick = 5;
+  command.num_joints = 2;
+  command.mode = {legd_msgs::joint_command_t::MODE_TORQUE, legd_msgs::joint_command_t::MODE_OFF};
+  command.tau = {1.5, -2.0};
+  command.q = {0.1, 0.2};
+  command.dq = {0.0, 0.0};
+  command.kp = {10.0, 20.0};
+  command.kd = {1.0, 2.0};
+  std::ostringstream out;
+  print_fields(out, command);
+  EXPECT_EQ(out.str(),
+            "utime: 0\ntick: 5\nnum_joints: 2\nmode: [3 0] (TORQUE OFF)\ntau: [1.5 -2]\n"
+            "q: [0.1 0.2]\ndq: [0 0]\nkp: [10 20]\nkd: [1 2]\n");
+}
+
+}  // namespace

@@ -1,0 +1,210 @@
+// legd-ctl: operator commands to the daemon's mode machine, as mode_command_t on
+// LEGD_MODE (utime = CLOCK_MONOTONIC us, one request_id per invocation). `walk`
+// repeats MODE_CONTROL with the velocities at 20 Hz for --duration, then sends zero
+// velocity (also on Ctrl-C). --wait-mode waits for robot_state_t.daemon_mode and prints
+// the LEGD_EVENT events that quote the request_id. Usage: tools/lcm/README.md.
+//
+// Exit status: 0 sent (and the mode was reached), 1 --wait-mode timed out, 2 usage or
+// LCM error.
+
+#include "legd/lcm_tools/args.hpp"
+#include "legd/lcm_tools/cli.hpp"
+#include "legd/lcm_tools/clock.hpp"
+#include "legd/lcm_tools/names.hpp"
+#include "legd/lcm_tools/session.hpp"
+#include "legd/lcm_tools/summary.hpp"
+
+#include <legd/lcm/decode.hpp>
+#include <legd/lcm/defaults.hpp>
+#include <legd_msgs/event_t.hpp>
+#include <legd_msgs/mode_command_t.hpp>
+#include <legd_msgs/robot_state_t.hpp>
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+namespace {
+
+using namespace legd::lcm_tools;
+namespace ch = legd::msgs::channel;
+using Mode = legd_msgs::mode_command_t;
+
+constexpr double kWalkPeriodS = 0.05;  // 20 Hz
+
+std::optional<std::int8_t> command_mode(const std::string& command) {
+  if (command == "damp") return Mode::MODE_DAMPING;
+  if (command == "idle") return Mode::MODE_IDLE;
+  if (command == "stand") return Mode::MODE_STAND_UP;
+  if (command == "sit") return Mode::MODE_SIT_DOWN;
+  if (command == "estop") return Mode::MODE_ESTOP;
+  if (command == "clear-estop") return Mode::MODE_CLEAR_ESTOP;
+  if (command == "walk") return Mode::MODE_CONTROL;
+  return std::nullopt;
+}
+
+/// Whether `text` contains `id` as a whole number (not part of a longer one).
+bool quotes_id(const std::string& text, std::int64_t id) {
+  const std::string digits = std::to_string(id);
+  for (auto at = text.find(digits); at != std::string::npos; at = text.find(digits, at + 1)) {
+    const bool digit_before = at > 0 && std::isdigit(static_cast<unsigned char>(text[at - 1]));
+    const auto after = at + digits.size();
+    const bool digit_after =
+        after < text.size() && std::isdigit(static_cast<unsigned char>(text[after]));
+    if (!digit_before && !digit_after) return true;
+  }
+  return false;
+}
+
+/// Watches LEGD_STATE for a daemon mode and LEGD_EVENT for events about our request.
+class ModeWatch {
+ public:
+  ModeWatch(lcm::LCM& lcm, std::int8_t wanted, std::int64_t request_id, std::int64_t since_us)
+      : wanted_(wanted),
+        request_id_(request_id),
+        since_us_(since_us),
+        states_(lcm, ch::kState,
+                [this](const lcm::ReceiveBuffer& b, const std::string&) { on_state(b); }),
+        events_(lcm, ch::kEvent,
+                [this](const lcm::ReceiveBuffer& b, const std::string&) { on_event(b); }) {}
+
+  [[nodiscard]] bool reached() const { return reached_; }
+  [[nodiscard]] std::string last_seen() const {
+    return last_mode_ ? mode_name(*last_mode_) : std::string("no robot_state_t received");
+  }
+
+ private:
+  void on_state(const lcm::ReceiveBuffer& buffer) {
+    legd_msgs::robot_state_t state{};
+    if (!legd::msgs::try_decode(buffer.data, buffer.data_size, state)) return;
+    if (state.utime < since_us_) return;  // sampled before our request: cannot show it
+    last_mode_ = state.daemon_mode;
+    if (state.daemon_mode == wanted_ && !reached_) {
+      reached_ = true;
+      std::printf("daemon mode %s (tick %lld)\n", mode_name(wanted_).c_str(),
+                  static_cast<long long>(state.tick));
+      std::fflush(stdout);
+    }
+  }
+  void on_event(const lcm::ReceiveBuffer& buffer) {
+    legd_msgs::event_t event{};
+    if (!legd::msgs::try_decode(buffer.data, buffer.data_size, event)) return;
+    if (!quotes_id(event.text, request_id_)) return;
+    std::printf("event %s\n", summary(event).c_str());
+    std::fflush(stdout);
+  }
+
+  std::int8_t wanted_;
+  std::int64_t request_id_;
+  std::int64_t since_us_;
+  bool reached_ = false;
+  std::optional<std::int8_t> last_mode_;
+  RawSubscription states_;
+  RawSubscription events_;
+};
+
+const char* const kUsage =
+    "usage: legd-ctl [--url URL] [--wait-mode MODE [--timeout S]] COMMAND\n"
+    "  damp | idle | stand | sit | estop | clear-estop\n"
+    "  walk --duration S [--vx M/S] [--vy M/S] [--yaw-rate RAD/S]\n"
+    "       MODE_CONTROL with the velocities at 20 Hz for S seconds, then zero velocity\n"
+    "MODE for --wait-mode: idle, damping, stand_up, control, sit_down, estop.\n"
+    "Exit status: 0 sent (and MODE reached), 1 MODE not reached in time, 2 usage/LCM error.\n";
+
+int run(int argc, char** argv) {
+  std::string url = legd::msgs::kUrl;
+  std::string wait_mode_name;
+  double timeout = 5.0;
+  double vx = 0.0;
+  double vy = 0.0;
+  double yaw_rate = 0.0;
+  double duration = 0.0;
+  ArgParser args;
+  args.text("--url", &url, "URL", "LCM URL (default the daemon's, host-only)");
+  args.text("--wait-mode", &wait_mode_name, "MODE",
+            "wait until robot_state_t reports this daemon mode");
+  args.seconds("--timeout", &timeout, "how long --wait-mode waits (default 5)");
+  args.number("--vx", &vx, "M/S", "walk: forward velocity, heading frame");
+  args.number("--vy", &vy, "M/S", "walk: leftward velocity, heading frame");
+  args.number("--yaw-rate", &yaw_rate, "RAD/S", "walk: yaw rate about world z");
+  args.seconds("--duration", &duration, "walk: how long to repeat the velocity command");
+  const auto words = args.parse(argc, argv);
+  if (words.empty()) throw UsageError("no command");
+  if (words.size() > 1) throw UsageError("unexpected argument '" + words[1] + "'");
+  const auto mode = command_mode(words[0]);
+  if (!mode) throw UsageError("unknown command '" + words[0] + "'");
+  const bool walk = *mode == Mode::MODE_CONTROL;
+  for (const char* option : {"--vx", "--vy", "--yaw-rate", "--duration"}) {
+    if (!walk && args.given(option)) throw UsageError(std::string(option) + " is for walk only");
+  }
+  if (walk && !args.given("--duration")) throw UsageError("walk needs --duration S");
+  std::optional<std::int8_t> wanted;
+  if (!wait_mode_name.empty()) {
+    wanted = parse_mode(wait_mode_name);
+    if (!wanted || *wanted == Mode::MODE_CLEAR_ESTOP) {
+      throw UsageError("--wait-mode: unknown daemon mode '" + wait_mode_name + "' (" +
+                       std::string(mode_names_help()) + ")");
+    }
+  } else if (args.given("--timeout")) {
+    throw UsageError("--timeout is for --wait-mode");
+  }
+
+  stop_on_signals();
+  const auto lcm = open_lcm(url);
+  const std::int64_t request_id = fresh_request_id();
+  std::unique_ptr<ModeWatch> watch;
+  if (wanted) watch = std::make_unique<ModeWatch>(*lcm, *wanted, request_id, monotonic_us());
+
+  legd_msgs::mode_command_t command{};
+  command.request_id = request_id;
+  command.requested_mode = *mode;
+  const auto send = [&](double v_x, double v_y, double yaw) {
+    command.vx = v_x;
+    command.vy = v_y;
+    command.yaw_rate = yaw;
+    command.utime = monotonic_us();
+    publish_or_throw(*lcm, ch::kMode, command);
+  };
+  const auto keep_handling = [&](double until_s) {
+    handle_until(*lcm, until_s, [&] { return false; });
+  };
+
+  std::printf("%s request_id %lld\n", mode_name(*mode).c_str(), static_cast<long long>(request_id));
+  if (walk) {
+    // ceil(duration / period) commands at absolute times, so the rate does not drift.
+    const auto commands = static_cast<long long>(std::ceil(duration / kWalkPeriodS - 1e-9));
+    const double start = monotonic_s();
+    long long sent = 0;
+    while (sent < commands && !stop_requested()) {
+      keep_handling(start + static_cast<double>(sent) * kWalkPeriodS);
+      if (stop_requested()) break;
+      send(vx, vy, yaw_rate);
+      ++sent;
+    }
+    send(0.0, 0.0, 0.0);  // also after Ctrl-C: never leave the robot walking
+    std::printf("walk: %lld velocity commands at 20 Hz, then zero velocity\n", sent);
+  } else {
+    send(0.0, 0.0, 0.0);
+  }
+  std::fflush(stdout);
+  if (!watch) return kExitOk;
+
+  const bool reached =
+      handle_until(*lcm, monotonic_s() + timeout, [&] { return watch->reached(); });
+  if (!reached) {
+    std::fprintf(stderr, "legd-ctl: daemon mode not %s within %g s (last seen: %s)\n",
+                 mode_name(*wanted).c_str(), timeout, watch->last_seen().c_str());
+    return kExitNo;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return run_main("legd-ctl", kUsage, [&] { return run(argc, argv); });
+}

@@ -1,0 +1,170 @@
+// legd-spy: live view of the legd LCM channels. Per channel: message rate, count,
+// bytes, decode failures and a one-line summary of the latest message that decoded.
+// Every message is decoded from raw bytes with legd::msgs::try_decode, so a malformed
+// one is counted, never fatal. Usage: tools/lcm/README.md, or legd-spy --help.
+
+#include "legd/lcm_tools/args.hpp"
+#include "legd/lcm_tools/cli.hpp"
+#include "legd/lcm_tools/clock.hpp"
+#include "legd/lcm_tools/messages.hpp"
+#include "legd/lcm_tools/session.hpp"
+
+#include <legd/lcm/defaults.hpp>
+
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <deque>
+#include <iostream>
+#include <map>
+#include <sstream>
+#include <string>
+
+namespace {
+
+using namespace legd::lcm_tools;
+
+constexpr double kRateWindowS = 5.0;  // rate = arrivals in the last 5 s / 5 s (or run time)
+
+struct ChannelStats {
+  long long count = 0;
+  long long bytes = 0;
+  long long failures = 0;
+  std::deque<double> recent;  // arrival times within the rate window
+  std::string latest = "(nothing decoded yet)";
+};
+
+class Spy {
+ public:
+  Spy(std::string print_channel, double start_s)
+      : print_channel_(std::move(print_channel)), start_s_(start_s) {}
+
+  /// Counts and decodes one message; dumps it if it is on the --print channel.
+  /// Returns whether it counts towards --count: any message, or with --print one of that
+  /// channel that decoded (so `--print CHANNEL --once` shows one whole message).
+  bool on_message(const lcm::ReceiveBuffer& buffer, const std::string& channel) {
+    const double now = monotonic_s();
+    ChannelStats& stats = channels_[channel];
+    ++stats.count;
+    stats.bytes += buffer.data_size;
+    stats.recent.push_back(now);
+    const auto size = static_cast<std::size_t>(buffer.data_size);
+    const DecodedSummary decoded = summarize_message(channel, buffer.data, size);
+    if (decoded.ok) {
+      stats.latest = decoded.summary;
+    } else {
+      ++stats.failures;
+    }
+    if (print_channel_.empty()) return true;
+    if (channel != print_channel_) return false;
+    const bool printed = print_message(std::cout, channel, buffer.data, size);
+    std::cout << std::flush;
+    return printed;
+  }
+
+  /// The table, one row per channel seen, the latest summary cut to `width` (0: whole).
+  std::string table(double now, std::size_t width) {
+    std::ostringstream out;
+    char line[256];
+    std::snprintf(line, sizeof line, "%-18s %9s %9s %11s %6s  %s\n", "CHANNEL", "RATE[Hz]", "COUNT",
+                  "BYTES", "FAIL", "LATEST");
+    out << line;
+    const double window = std::clamp(now - start_s_, 1e-3, kRateWindowS);
+    for (auto& [name, stats] : channels_) {
+      while (!stats.recent.empty() && stats.recent.front() < now - kRateWindowS) {
+        stats.recent.pop_front();
+      }
+      std::snprintf(line, sizeof line, "%-18s %9.1f %9lld %11lld %6lld  ", name.c_str(),
+                    static_cast<double>(stats.recent.size()) / window, stats.count, stats.bytes,
+                    stats.failures);
+      std::string row = line + stats.latest;
+      if (width > 0 && row.size() > width) row.resize(width);
+      out << row << '\n';
+    }
+    if (channels_.empty()) out << "(no messages)\n";
+    return out.str();
+  }
+
+ private:
+  std::string print_channel_;
+  double start_s_;
+  std::map<std::string, ChannelStats> channels_;
+};
+
+std::size_t terminal_width() {
+  winsize size{};
+  if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &size) == 0 && size.ws_col > 0) return size.ws_col;
+  return 0;
+}
+
+const char* const kUsage =
+    "usage: legd-spy [--url URL] [--channel REGEX] [--print CHANNEL]\n"
+    "                [--once | --count N] [--duration S] [--interval S]\n"
+    "Exit status: 0; 1 when --once/--count were not reached within --duration; 2 usage.\n";
+
+int run(int argc, char** argv) {
+  std::string url = legd::msgs::kUrl;
+  std::string channel = legd::msgs::channel::kAllRegex;
+  std::string print_channel;
+  bool once = false;
+  long long count = 0;
+  double duration = 0.0;
+  double interval = 1.0;
+  ArgParser args;
+  args.text("--url", &url, "URL", "LCM URL (default the daemon's, host-only)");
+  args.text("--channel", &channel, "REGEX", "channels to watch (default LEGD_.*)");
+  args.text("--print", &print_channel, "CHANNEL", "dump every message on CHANNEL field by field");
+  args.flag("--once", &once, "stop after the first message (--print: first one decoded)");
+  args.count("--count", &count, "stop after N messages (--print: N decoded on CHANNEL)");
+  args.seconds("--duration", &duration, "stop after S seconds");
+  args.seconds("--interval", &interval, "refresh the view every S seconds (default 1)");
+  const auto positional = args.parse(argc, argv);
+  if (!positional.empty()) throw UsageError("unexpected argument '" + positional.front() + "'");
+  if (once && count > 0) throw UsageError("--once and --count exclude each other");
+  if (once) count = 1;
+
+  stop_on_signals();
+  const auto lcm = open_lcm(url);
+  const double start = monotonic_s();
+  Spy spy(print_channel, start);
+  long long counted = 0;
+  RawSubscription subscription(*lcm, channel,
+                               [&](const lcm::ReceiveBuffer& buffer, const std::string& name) {
+                                 counted += spy.on_message(buffer, name) ? 1 : 0;
+                               });
+
+  // The live view: redrawn in place on a terminal, one block per interval otherwise;
+  // none while --print dumps messages. The final table always ends the output.
+  const bool live = print_channel.empty();
+  const bool terminal = isatty(STDOUT_FILENO) == 1;
+  const double end = duration > 0.0 ? start + duration : start + 1e12;
+  bool reached = false;
+  while (!stop_requested() && monotonic_s() < end) {
+    const double slice_end = std::min(end, monotonic_s() + interval);
+    reached = handle_until(*lcm, slice_end, [&] { return count > 0 && counted >= count; });
+    if (reached) break;
+    if (live && !stop_requested() && monotonic_s() < end) {
+      const double now = monotonic_s();
+      if (terminal) std::cout << "\033[H\033[2J";
+      std::printf("legd-spy  %s  t=%.1f s\n", channel.c_str(), now - start);
+      std::cout << spy.table(now, terminal ? terminal_width() : 0) << (terminal ? "" : "\n")
+                << std::flush;
+    }
+  }
+  if (!live) std::cout << '\n';
+  std::cout << spy.table(monotonic_s(), 0) << std::flush;
+  if (count > 0 && !reached) {
+    std::fprintf(stderr, "legd-spy: %lld of %lld messages within the time allowed\n", counted,
+                 count);
+    return kExitNo;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return run_main("legd-spy", kUsage, [&] { return run(argc, argv); });
+}

@@ -1,0 +1,183 @@
+// legd-tune: lists, reads and sets the daemon's tunable parameters over LCM
+// (param_get_t / param_set_t on LEGD_PARAM_GET / LEGD_PARAM_SET, answered by one
+// param_ack_t with the same request_id on LEGD_PARAM_ACK; the list is param_list_t on
+// LEGD_PARAM_LIST). Protocol: lcmtypes/README.md, "Parameters". Usage: tools/lcm/README.md.
+//
+// Exit status: 0 answered / accepted, 1 refused (the reason is printed), 2 no answer
+// within --timeout, or a usage error.
+
+#include "legd/lcm_tools/args.hpp"
+#include "legd/lcm_tools/cli.hpp"
+#include "legd/lcm_tools/clock.hpp"
+#include "legd/lcm_tools/session.hpp"
+
+#include <legd/lcm/decode.hpp>
+#include <legd/lcm/defaults.hpp>
+#include <legd_msgs/param_ack_t.hpp>
+#include <legd_msgs/param_get_t.hpp>
+#include <legd_msgs/param_list_t.hpp>
+#include <legd_msgs/param_set_t.hpp>
+
+#include <algorithm>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace {
+
+using namespace legd::lcm_tools;
+namespace ch = legd::msgs::channel;
+
+/// What came back for one request: its ack and, if asked for, a list sent after it.
+class ParamReplies {
+ public:
+  ParamReplies(lcm::LCM& lcm, std::int64_t request_id, bool want_list)
+      : request_id_(request_id),
+        want_list_(want_list),
+        acks_(lcm, ch::kParamAck,
+              [this](const lcm::ReceiveBuffer& b, const std::string&) { on_ack(b); }),
+        lists_(lcm, ch::kParamList,
+               [this](const lcm::ReceiveBuffer& b, const std::string&) { on_list(b); }) {}
+
+  [[nodiscard]] bool complete() const { return ack && (!want_list_ || list); }
+
+  std::optional<legd_msgs::param_ack_t> ack;
+  std::optional<legd_msgs::param_list_t> list;
+  long long undecodable = 0;
+
+ private:
+  void on_ack(const lcm::ReceiveBuffer& buffer) {
+    legd_msgs::param_ack_t message{};
+    if (!legd::msgs::try_decode(buffer.data, buffer.data_size, message)) {
+      ++undecodable;
+    } else if (message.request_id == request_id_) {
+      ack = std::move(message);
+    }
+  }
+  void on_list(const lcm::ReceiveBuffer& buffer) {
+    legd_msgs::param_list_t message{};
+    if (!legd::msgs::try_decode(buffer.data, buffer.data_size, message)) {
+      ++undecodable;
+    } else if (want_list_) {
+      list = std::move(message);  // any list after the request: the newest wins
+    }
+  }
+
+  std::int64_t request_id_;
+  bool want_list_;
+  RawSubscription acks_;
+  RawSubscription lists_;
+};
+
+std::string number(double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, "%.10g", value);
+  return text;
+}
+
+void print_table(const legd_msgs::param_list_t& list) {
+  std::vector<std::vector<std::string>> rows = {
+      {"NAME", "CURRENT", "DEFAULT", "MIN", "MAX", "UNIT", "DESCRIPTION"}};
+  for (const auto& p : list.params) {
+    rows.push_back({p.name, number(p.current_value), number(p.default_value), number(p.min_value),
+                    number(p.max_value), p.unit, p.description});
+  }
+  std::vector<std::size_t> widths(rows.front().size(), 0);
+  for (const auto& row : rows) {
+    for (std::size_t i = 0; i < row.size(); ++i) widths[i] = std::max(widths[i], row[i].size());
+  }
+  for (const auto& row : rows) {
+    std::string line;
+    for (std::size_t i = 0; i < row.size(); ++i) {
+      line += row[i];
+      if (i + 1 < row.size()) line += std::string(widths[i] - row[i].size() + 2, ' ');
+    }
+    std::cout << line << '\n';
+  }
+  if (list.params.empty()) std::cout << "(the daemon declares no parameters)\n";
+}
+
+const char* const kUsage =
+    "usage: legd-tune [--url URL] [--timeout S] COMMAND\n"
+    "  list              every parameter: name, current, default, min, max, unit, description\n"
+    "  get NAME          the value of one parameter\n"
+    "  set NAME VALUE    change a parameter; prints the value in force afterwards\n"
+    "Exit status: 0 accepted/answered, 1 refused, 2 no answer in time or usage error.\n";
+
+int run(int argc, char** argv) {
+  std::string url = legd::msgs::kUrl;
+  double timeout = 2.0;
+  ArgParser args;
+  args.text("--url", &url, "URL", "LCM URL (default the daemon's, host-only)");
+  args.seconds("--timeout", &timeout, "how long to wait for the daemon's answer (default 2)");
+  const auto words = args.parse(argc, argv);
+  if (words.empty()) throw UsageError("no command (list, get, set)");
+  const std::string& command = words[0];
+  const std::size_t wanted = command == "list"  ? 1
+                             : command == "get" ? 2
+                             : command == "set" ? 3
+                                                : 0;
+  if (wanted == 0) throw UsageError("unknown command '" + command + "' (list, get, set)");
+  if (words.size() != wanted) {
+    throw UsageError(command + " takes " + std::to_string(wanted - 1) + " argument(s), got " +
+                     std::to_string(words.size() - 1));
+  }
+  const std::string name = wanted >= 2 ? words[1] : "";
+  if (command != "list" && name.empty()) throw UsageError("empty parameter name");
+  const double value = command == "set" ? parse_double(words[2], "parameter value") : 0.0;
+
+  const auto lcm = open_lcm(url);
+  const std::int64_t request_id = fresh_request_id();
+  ParamReplies replies(*lcm, request_id, command == "list");
+  if (command == "set") {
+    legd_msgs::param_set_t request{};
+    request.request_id = request_id;
+    request.name = name;
+    request.value = value;
+    request.utime = monotonic_us();  // last, as close to sending as possible
+    publish_or_throw(*lcm, ch::kParamSet, request);
+  } else {
+    legd_msgs::param_get_t request{};
+    request.request_id = request_id;
+    request.name = name;
+    request.utime = monotonic_us();
+    publish_or_throw(*lcm, ch::kParamGet, request);
+  }
+
+  const bool complete =
+      handle_until(*lcm, monotonic_s() + timeout, [&] { return replies.complete(); });
+  const std::string what = command + (name.empty() ? "" : " " + name);
+  if (!complete && !(replies.ack && !replies.ack->ok)) {
+    std::string got = replies.ack ? "the ack came but no param_list_t" : "no param_ack_t";
+    if (replies.undecodable > 0) got += ", " + std::to_string(replies.undecodable) + " undecodable";
+    std::fprintf(stderr,
+                 "legd-tune: no answer to %s (request_id %lld) within %g s: %s. Is legd running "
+                 "and on %s?\n",
+                 what.c_str(), static_cast<long long>(request_id), timeout, got.c_str(),
+                 url.c_str());
+    return kExitError;
+  }
+  const legd_msgs::param_ack_t& ack = *replies.ack;
+  if (!ack.ok) {
+    std::fprintf(stderr, "legd-tune: %s refused: %s\n", what.c_str(),
+                 ack.reason.empty() ? "(no reason given)" : ack.reason.c_str());
+    if (command == "set")
+      std::printf("%s = %s (unchanged)\n", name.c_str(), number(ack.value).c_str());
+    return kExitNo;
+  }
+  if (command == "list") {
+    print_table(*replies.list);
+  } else {
+    std::printf("%s = %s%s\n", name.c_str(), number(ack.value).c_str(),
+                command == "set" ? " (accepted)" : "");
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  return run_main("legd-tune", kUsage, [&] { return run(argc, argv); });
+}
