@@ -5,19 +5,29 @@
 #   damp -> stand (STAND_UP from lying, then CONTROL) -> walk -> stand still -> sit -> off
 # Prints the daemon's and the simulator's FIGURE lines, then the mission's own.
 #
-#   tools/sim-mission.sh BUILD_DIR OUT_DIR [WALK_SECONDS] [VX]
+#   tools/sim-mission.sh BUILD_DIR OUT_DIR [WALK_METRES] [VX]
 #
+# It walks in 5 s commands until the daemon's own base estimate has moved WALK_METRES
+# (default 1.0). Inside user-mode Linux (no real-time loop possible: system calls cost
+# ~50 us, wake-ups are milliseconds late) the daemon runs with --lockstep: paced by the
+# simulated robot's replies instead of the clock; natively it runs its real-time loop.
 # Exit status 0 when every step reached its mode and the daemon never faulted.
 set -uo pipefail
 build=$1
 out=$2
-walk_s=${3:-10}
+walk_m=${3:-1.0}
 vx=${4:-0.1}
 src=$(cd "$(dirname "$0")/.." && pwd)
 mkdir -p "$out"
 log() { printf 'sim-mission: %s\n' "$*" >&2; }
 
 ctl=$build/tools/lcm/legd-ctl
+spy=$build/tools/lcm/legd-spy
+pace=()
+if grep -q 'UML' /proc/cpuinfo 2>/dev/null; then
+  pace=(--lockstep 200)
+  log "inside user-mode Linux: the daemon is paced by the simulated robot (--lockstep)"
+fi
 plot=$build/tools/lcm/legd-plot
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; wait 2>/dev/null; }
@@ -36,7 +46,7 @@ logger=$!
 pids+=("$logger")
 
 "$build/daemon/app/legd" --config "$src/config/legd.yaml" --iface-prefix vcan \
-  --plugin "$build/controllers/impedance_qp/libimpedance_qp.so" --development-run \
+  --plugin "$build/controllers/impedance_qp/libimpedance_qp.so" --development-run "${pace[@]}" \
   >"$out/legd.out" 2>"$out/legd.err" &
 legd=$!
 pids+=("$legd")
@@ -50,11 +60,30 @@ step() {  # step NAME CTL-ARGS...
     log "$name failed"; tail -n 20 "$out/ctl.out" >&2; status=1; return 1
   fi
 }
+base_x() {  # the daemon's estimate of the base x [m], from one robot_state_t
+  "$spy" --channel LEGD_STATE --print LEGD_STATE --once --duration 5 2>/dev/null |
+    grep -m1 'base_position' | sed 's/.*\[\([^] ]*\).*/\1/'
+}
+walk() {
+  local x0 x chunks=0
+  x0=$(base_x)
+  [ -n "$x0" ] || { log "no robot_state_t on LEGD_STATE"; return 1; }
+  log "walking from x = $x0 m until $walk_m m further"
+  while :; do
+    step walk walk --duration 5 --vx "$vx" || return 1
+    x=$(base_x)
+    chunks=$((chunks + 1))
+    log "x = $x m"
+    awk -v a="$x" -v b="$x0" -v d="$walk_m" 'BEGIN { exit !(a - b >= d) }' && break
+    [ "$chunks" -lt 60 ] || { log "did not walk $walk_m m in 60 commands"; return 1; }
+  done
+  echo "FIGURE mission.walk_distance_estimate $(awk -v a="$x" -v b="$x0" 'BEGIN { printf "%.3f", a - b }') m"
+}
 sleep 1
-step damp --wait-mode damping --timeout 5 damp &&
-  step stand --wait-mode control --timeout 15 stand &&
-  { sleep 2; step walk walk --duration "$walk_s" --vx "$vx"; } &&
-  { sleep 2; step sit --wait-mode damping --timeout 15 sit; }
+step damp --wait-mode damping --timeout 10 damp &&
+  step stand --wait-mode control --timeout 60 stand &&
+  { sleep 2; walk; } &&
+  { sleep 2; step sit --wait-mode damping --timeout 60 sit; } || status=1
 sleep 1
 
 kill -TERM "$legd"; wait "$legd"; legd_rc=$?

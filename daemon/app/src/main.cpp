@@ -4,12 +4,20 @@
 //
 //   legd [--config /etc/legd/legd.yaml] [--plugin FILE] [--plugin-config FILE]
 //        [--iface-prefix vcan | --iface can0=vcan0 ...] [--duration S]
-//        [--development-run] [--journal]
+//        [--development-run] [--journal] [--lockstep MS]
+//
+// --lockstep MS paces the loop by the robot instead of the clock: each tick waits for
+// every reply (at most MS milliseconds), then the next tick starts at once. For the
+// simulated robot where the machine cannot keep a real-time loop (inside user-mode
+// Linux a system call costs ~50 us and wake-ups are milliseconds late): the tick's code
+// is the same, the controller's clock is still the tick, nothing else changes. Never
+// on a robot: its figures say nothing about real-time behaviour.
 //
 // Stops on SIGINT/SIGTERM: DAMPING for 0.1 s, then exit (the drives' own watchdogs take
 // over from there). Prints the run's figures (FIGURE lines) on exit. Exit status 0 after
 // a clean stop, 1 on a start-up error (the message names the file, key or field), 2 on
 // bad usage.
+#include <poll.h>
 #include <pthread.h>
 #include <systemd/sd-daemon.h>
 
@@ -51,6 +59,7 @@ struct Options {
   double duration = 0.0;
   bool development_run = false;
   bool journal = false;
+  double lockstep_ms = 0.0;
 };
 
 struct RunStats {
@@ -81,6 +90,9 @@ int main(int argc, char** argv) {
   app.add_flag("--development-run", o.development_run,
                "arm the drives even if the real-time set-up fails (as loop.development_run)");
   app.add_flag("--journal", o.journal, "log for systemd's journal (no timestamps)");
+  app.add_option("--lockstep", o.lockstep_ms,
+                 "pace by the (simulated) robot: wait up to MS ms for every reply, no clock")
+      ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
   using namespace legd;
@@ -117,6 +129,8 @@ int main(int argc, char** argv) {
     std::vector<drivers::CanBus*> bus_ptrs;
     for (auto& b : buses) bus_ptrs.push_back(&b);
     drivers::RobotInterface robot(cfg, bus_ptrs);
+    std::vector<pollfd> fds;
+    for (const auto& b : buses) fds.push_back(pollfd{b.native_handle(), POLLIN, 0});
 
     const dynamics::Model model = dynamics::model_from_urdf_file(cfg.robot.urdf.string());
     const legd_robot_info info = daemon::robot_info_from(cfg);
@@ -145,32 +159,46 @@ int main(int argc, char** argv) {
       core.set_armed(armed);
       daemon::PeriodicLoop loop(clock, cfg.loop.period());
       rt_ready.store(true);
-      loop.start();
       std::uint64_t next_window = rate;
       std::uint64_t stop_tick = 0;
       bool stopping = false;
       std::int64_t last_wake = 0;
+      const bool lockstep = o.lockstep_ms > 0.0;
+      const auto lockstep_wait_ns = static_cast<std::int64_t>(o.lockstep_ms * 1e6);
+      std::uint64_t lockstep_tick = 0;
+      if (!lockstep) loop.start();
       for (;;) {
-        const daemon::LoopTick t = loop.wait();
+        daemon::LoopTick t;
+        if (lockstep) {
+          t.tick = lockstep_tick++;
+          t.wake_ns = clock.now_ns();
+          t.deadline_ns = t.wake_ns;
+        } else {
+          t = loop.wait();
+        }
         core.begin_tick(t, t.wake_ns / 1000);
-        const std::int64_t deadline = t.deadline_ns + reply_deadline_ns;
+        const std::int64_t deadline = lockstep ? t.wake_ns + lockstep_wait_ns : t.deadline_ns + reply_deadline_ns;
+        // Gather replies until all are in or the deadline: ppoll on the buses' sockets
+        // sleeps until a frame arrives (the loop's one other blocking call, bounded by
+        // the deadline; busy polling would starve the simulated robot on one core).
         for (;;) {
           core.collect();
           if (core.replies_complete()) break;
-          const std::int64_t now = clock.now_ns();
-          if (now >= deadline) {
+          const std::int64_t left = deadline - clock.now_ns();
+          if (left <= 0) {
             ++stats.incomplete;
             break;
           }
-          clock.sleep_until(std::min(now + 50'000, deadline));
+          const timespec ts{static_cast<time_t>(left / 1'000'000'000), static_cast<long>(left % 1'000'000'000)};
+          (void)::ppoll(fds.data(), fds.size(), &ts, nullptr);
         }
-        core.end_tick(t, loop.consecutive_overruns());
-        if (loop.finish_tick()) ++stats.overruns;
+        core.end_tick(t, lockstep ? 0 : loop.consecutive_overruns());
+        if (!lockstep && loop.finish_tick()) ++stats.overruns;
         stats.latency.record(t.latency_ns);
         stats.duration.record(clock.now_ns() - t.wake_ns);
         if (last_wake != 0) stats.period.record(t.wake_ns - last_wake);
         last_wake = t.wake_ns;
-        if (t.tick >= next_window) {
+        if (!lockstep && t.tick >= next_window) {
           (void)core.timing().try_push(loop.take_window());
           next_window = t.tick + rate;
         }
@@ -211,6 +239,7 @@ int main(int argc, char** argv) {
 
     const daemon::RunTotals& tot = core.totals();
     const double ct = static_cast<double>(std::max<std::uint64_t>(tot.control_ticks, 1));
+    figure("daemon.lockstep", o.lockstep_ms > 0.0 ? 1.0 : 0.0, "bool");
     figure("daemon.ticks", static_cast<double>(tot.ticks), "count");
     figure("daemon.control_ticks", static_cast<double>(tot.control_ticks), "count");
     figure("daemon.overruns", static_cast<double>(stats.overruns), "count");
@@ -226,6 +255,12 @@ int main(int argc, char** argv) {
     figure("daemon.tick_duration.p999", stats.duration.percentile(0.999) * 1e-3, "us");
     figure("daemon.torso_position_error_rms", std::sqrt(tot.torso_position_error_sq / ct) * 1e3, "mm");
     figure("daemon.torso_height_error_rms", std::sqrt(tot.torso_height_error_sq / ct) * 1e3, "mm");
+    for (std::size_t k = 0; k < drivers::kRejectReasonCount; ++k) {
+      const auto reason = static_cast<drivers::RejectReason>(k);
+      const std::string name = std::string("daemon.replies_rejected.") + drivers::to_string(reason);
+      figure(name.c_str(), static_cast<double>(robot.rejected_total(reason)), "count");
+    }
+    figure("daemon.replies_missing", static_cast<double>(tot.replies_missing), "count");
     figure("daemon.plugin_failures", static_cast<double>(tot.plugin_failures), "count");
     figure("daemon.validation_failures", static_cast<double>(tot.validation_failures), "count");
     figure("daemon.telemetry_dropped", static_cast<double>(tot.telemetry_dropped), "count");
