@@ -45,10 +45,80 @@ Vec12 motion_to_joint_torque(const Mat18& P, const Vec18& x, double tolerance) n
   return eig.eigenvectors() * (inv.asDiagonal() * (eig.eigenvectors().transpose() * Ptx));
 }
 
+namespace {
+
+/// Solves H x = b for a symmetric positive definite 12 x 12 H (lower triangle read) by a
+/// Cholesky factorization, written out (Eigen's LLT at this size is dominated by
+/// dispatch). False if a pivot is not positive.
+bool cholesky_solve12(const Mat12& H, const Vec12& b, Vec12& x) noexcept {
+  Mat12 L = H;
+  double inv[kNj];
+  for (int j = 0; j < kNj; ++j) {
+    for (int k = 0; k < j; ++k) {
+      const double ljk = L(j, k);
+      for (int i = j; i < kNj; ++i) L(i, j) -= ljk * L(i, k);
+    }
+    const double pivot = L(j, j);
+    if (pivot <= 0.0) return false;
+    const double d = std::sqrt(pivot);
+    L(j, j) = d;
+    inv[j] = 1.0 / d;
+    for (int i = j + 1; i < kNj; ++i) L(i, j) *= inv[j];
+  }
+  x = b;
+  for (int j = 0; j < kNj; ++j) {
+    x[j] *= inv[j];
+    for (int i = j + 1; i < kNj; ++i) x[i] -= L(i, j) * x[j];
+  }
+  for (int j = kNj - 1; j >= 0; --j) {
+    double t = x[j];
+    for (int i = j + 1; i < kNj; ++i) t -= L(i, j) * x[i];
+    x[j] = t * inv[j];
+  }
+  return true;
+}
+
+/// The orthogonal projector N onto null(P B) = {Jc_j' mu : Jc_b' mu = 0} for K = 9 or 12
+/// stacked rows: an orthonormal basis V of null(Jc_b') from a QR of the K x 6 base block,
+/// Z = Jc_j' V, N = Z (Z'Z)^-1 Z'. Fixed sizes throughout. False if Z'Z is not positive
+/// definite (a leg at a singularity); the caller then takes the general route.
+template <int K>
+bool internal_force_projector(const MatK18& Jc, Mat12& N) noexcept {
+  constexpr int D = K - 6;
+  const Eigen::Matrix<double, K, 6> Jb = Jc.template leftCols<6>();
+  const Eigen::HouseholderQR<Eigen::Matrix<double, K, 6>> qr(Jb);
+  Eigen::Matrix<double, K, D> V = Eigen::Matrix<double, K, D>::Zero();
+  V.template bottomRows<D>().setIdentity();
+  V.applyOnTheLeft(qr.householderQ());  // the last D columns of Q
+  const Eigen::Matrix<double, kNj, K> JjT = Jc.template rightCols<kNj>().transpose();
+  Eigen::Matrix<double, kNj, D> Z = JjT.lazyProduct(V);
+  // Z <- Z Lz^-T with Z'Z = Lz Lz' (column by column), then N = Z Z'.
+  double lz[D][D];
+  for (int a = 0; a < D; ++a) {
+    for (int b = 0; b <= a; ++b) {
+      double v = Z.col(a).dot(Z.col(b));
+      for (int c = 0; c < b; ++c) v -= lz[a][c] * lz[b][c];
+      if (a == b) {
+        if (!(v > 0.0)) return false;
+        lz[a][a] = std::sqrt(v);
+      } else {
+        lz[a][b] = v / lz[b][b];
+      }
+    }
+  }
+  for (int a = 0; a < D; ++a) {
+    for (int b = 0; b < a; ++b) Z.col(a) -= lz[a][b] * Z.col(b);
+    Z.col(a) /= lz[a][a];
+  }
+  N.noalias() = Z.lazyProduct(Z.transpose());
+  return true;
+}
+
+}  // namespace
+
 const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18& M,
                                         const Vec18& h, StanceMask stance, const Vec18& tau_m,
                                         const MatK18& Js) noexcept {
-  const Mat18& P = pd.P();
   pd.contact_force_map(M, h, A_, rho_);
 
   // Cost: eq. (37) or, with swing Jacobians, eq. (38).
@@ -57,6 +127,7 @@ const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18
   Mat18 W = Mat18::Identity();
   const bool null_space = Js.rows() > 0;
   if (null_space) {
+    const Mat18& P = pd.P();
     MatKK JJt(Js.rows(), Js.rows());
     JJt.noalias() = Js * Js.transpose();
     Eigen::LLT<MatKK> llt(JJt);
@@ -68,11 +139,13 @@ const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18
     target = W * tau_m;
   }
   // 1/2 |W (P B tau - tau_m)|^2 with W a symmetric projector: H = B'P W P B, g = -B'P W tau_m.
-  const Mat18 PWP = null_space ? Mat18(P * W * P) : P;
-  const Vec18 PWt = P * target;
-  problem_.H = PWP.bottomRightCorner<kNj, kNj>();
-  problem_.H.diagonal().array() += settings_.regularization;
-  problem_.g = -PWt.tail<kNj>();
+  // (Without the null-space variant W = 1: H = B'P B, the projection's joint block.)
+  const Mat12 PWPjj = null_space ? Mat12(Mat18(pd.P() * W * pd.P()).bottomRightCorner<kNj, kNj>())
+                                 : pd.P_joints();
+  const Vec18 PWt = pd.project(target);
+  Mat12 H = PWPjj;
+  H.diagonal().array() += settings_.regularization;
+  Vec12 g = -PWt.tail<kNj>();
   // (epsilon regularises tau* only: tau_s is the swing command and is not traded off.)
 
   const Vec3 n = settings_.normal.normalized();
@@ -85,7 +158,16 @@ const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18
     Mat12 N = Mat12::Zero();
     Vec12 tau_r = Vec12::Zero();  // the tracking solution's range part
     const int k = static_cast<int>(A_.rows());
-    if (!null_space && k > 6) {
+    bool have_N = false;
+    if (!null_space && (k == 9 || k == 12)) {
+      have_N = k == 12 ? internal_force_projector<12>(pd.Jc(), N) : internal_force_projector<9>(pd.Jc(), N);
+    }
+    if (have_N) {
+      // Range part of the regularised unconstrained minimiser (before this term).
+      Vec12 tau_eps;
+      cholesky_solve12(H, Vec12(-g), tau_eps);
+      tau_r = tau_eps - N * tau_eps;
+    } else if (!null_space && k > 6) {
       // null(P B) = {Jc_j' mu : Jc_b' mu = 0}: a QR of the k x 6 base block gives
       // null(Jc_b'), a QR of Jc_j' times it an orthonormal basis (cheaper than an
       // eigen-decomposition of B'P B).
@@ -102,11 +184,11 @@ const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18
       Qz.applyOnTheLeft(qr_z.householderQ());
       N.noalias() = Qz.leftCols(k - 6) * Qz.leftCols(k - 6).transpose();
       // Range part of the regularised unconstrained minimiser (before this term).
-      Eigen::LLT<Mat12> llt(Mat12(problem_.H));
-      const Vec12 tau_eps = llt.solve(Vec12(-problem_.g));
+      Eigen::LLT<Mat12> llt(H);
+      const Vec12 tau_eps = llt.solve(Vec12(-g));
       tau_r = tau_eps - N * tau_eps;
     } else {
-      const Mat12 Pjj = PWP.bottomRightCorner<kNj, kNj>();
+      const Mat12 Pjj = PWPjj;
       Eigen::SelfAdjointEigenSolver<Mat12> eig(Pjj);
       const double tol = 1e-8 * std::max(1.0, eig.eigenvalues().maxCoeff());
       const Vec12 b = PWt.tail<kNj>();
@@ -122,15 +204,18 @@ const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18
     Eigen::Matrix<double, 2, 3> T;
     T.row(0) = t1.transpose();
     T.row(1) = t2.transpose();
+    const Vec12 tau_rs = tau_r + tau_s;
     for (int i = 0; i < n_stance; ++i) {
-      const auto Ai = A_.middleRows<3>(3 * i);
-      TAN.middleRows<2>(2 * i).noalias() = T * (Ai * N);
-      c.segment<2>(2 * i) = T * (Ai * (tau_r + tau_s) + rho_.segment<3>(3 * i));
+      const Eigen::Matrix<double, 2, kNj> TA = T.lazyProduct(A_.middleRows<3>(3 * i));
+      TAN.middleRows<2>(2 * i).noalias() = TA.lazyProduct(N);
+      c.segment<2>(2 * i) = TA * tau_rs + T * rho_.segment<3>(3 * i);
     }
     const double w = settings_.tangential_weight;
-    problem_.H.noalias() += w * (TAN.transpose() * TAN);
-    problem_.g.noalias() += w * (TAN.transpose() * c);
+    H.noalias() += w * TAN.transpose().lazyProduct(TAN);
+    g.noalias() += w * (TAN.transpose() * c);
   }
+  problem_.H = H;
+  problem_.g = g;
 
   // Friction pyramid and unilateral rows on the final tau = tau* + tau_s.
   const double mu_edge = settings_.inscribed_pyramid ? settings_.mu / std::sqrt(2.0) : settings_.mu;
@@ -148,7 +233,7 @@ const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18
     }
     const auto Af = A_.middleRows<3>(3 * slot);
     const Vec3 lambda0 = rho_.segment<3>(3 * slot) + Af * tau_s;
-    problem_.A_in.middleRows<kRowsPerFoot>(r0).noalias() = C * Af;
+    problem_.A_in.middleRows<kRowsPerFoot>(r0).noalias() = C.lazyProduct(Af);
     problem_.lb_in.segment<kRowsPerFoot>(r0) = lower - C * lambda0;
     problem_.ub_in.segment<kRowsPerFoot>(r0).setConstant(qp::kInf);
     ++slot;
@@ -175,8 +260,8 @@ const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18
     r.active_count = std::popcount(r.active_bits);
   } else {
     // The pre-QP controller (unconstrained minimiser, clamped): sound if not optimal.
-    Eigen::LLT<Mat12> llt(Mat12(problem_.H));
-    tau_star = llt.solve(Vec12(-problem_.g));
+    Eigen::LLT<Mat12> llt(H);
+    tau_star = llt.solve(Vec12(-g));
     tau_star = tau_star.cwiseMax(problem_.lb).cwiseMin(problem_.ub);
   }
   r.tau = tau_star + tau_s;
@@ -185,7 +270,7 @@ const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18
   r.lambda += rho_;
   Vec18 Btau = Vec18::Zero();
   Btau.tail<kNj>() = r.tau;
-  const Vec18 residual = W * (P * Btau - tau_m);
+  const Vec18 residual = null_space ? Vec18(W * (pd.P() * Btau - tau_m)) : Vec18(pd.project(Btau) - tau_m);
   r.cost = 0.5 * residual.squaredNorm();
   return r;
 }

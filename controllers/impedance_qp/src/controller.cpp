@@ -101,9 +101,8 @@ bool WholeBodyController::compute_motion_torque(const Targets& t) noexcept {
     }
   }
   if (!pd_.compute(M_, Jc_, Jc_drift_)) return false;
-  const Mat18& P = pd_.P();
   // Shared by every task's h_c: y = Mc^-1 (P h - Pdot qdot), eq. (15).
-  const Vec18 y = pd_.solve_Mc(Vec18(P * h_ - pd_.Pdot_v()));
+  const Vec18 y = pd_.solve_Mc(Vec18(pd_.project(h_) - pd_.Pdot_v()));
 
   // Torso (eq. 18), errors e = x - x_d, orientation on SO(3).
   const Vec6 twist = J_base_ * v_;  // [d/dt p_WB; w_WB] world
@@ -113,8 +112,10 @@ bool WholeBodyController::compute_motion_torque(const Targets& t) noexcept {
   edot_b_.tail<3>() = twist.tail<3>() - t.w_WB;
   Vec6 xdd;
   xdd << t.a_WB, t.dw_WB;
-  F_b_ = impedance_force<6>(J_base_, base_drift_, pd_.Mc_inv_P(), y, e_b_, edot_b_, xdd,
-                            s_.torso_stiffness, s_.torso_damping, s_.lambda_damping, Lambda_b_);
+  // Lambda_c from Jx Mc^-1 P Jx' of the projection's factors (no 18 x 18 Mc^-1 P).
+  F_b_ = impedance_force<6>(pd_.task_inverse_inertia<6>(J_base_), Vec6(J_base_ * y - base_drift_),
+                            e_b_, edot_b_, xdd, s_.torso_stiffness, s_.torso_damping,
+                            s_.lambda_damping, Lambda_b_);
   F_b_ -= ramp_ * F_latched_;  // eq. (29), sign for e = x - x_d (docs/controller.md)
   Vec18 tau = J_base_.transpose() * F_b_;
 
@@ -128,12 +129,13 @@ bool WholeBodyController::compute_motion_torque(const Targets& t) noexcept {
     e_s_[i] = p_foot_[i] - t.foot[i];
     const Vec3 edot = J_foot_[i] * v_ - t.foot_vel[i];
     Mat3 Lambda_s;
-    const Vec3 F_s = impedance_force<3>(J_foot_[i], foot_drift_[i], pd_.Mc_inv_P(), y, e_s_[i],
-                                        edot, t.foot_acc[i], s_.swing_stiffness,
-                                        s_.swing_damping, s_.lambda_damping, Lambda_s);
+    const Vec3 F_s = impedance_force<3>(pd_.task_inverse_inertia<3>(J_foot_[i]),
+                                        Vec3(J_foot_[i] * y - foot_drift_[i]), e_s_[i], edot,
+                                        t.foot_acc[i], s_.swing_stiffness, s_.swing_damping,
+                                        s_.lambda_damping, Lambda_s);
     tau.noalias() += J_foot_[i].transpose() * F_s;
   }
-  tau_m_.noalias() = P * tau;  // motion-space torque; eq. (25) = (P B)^+ of it
+  tau_m_ = pd_.project(tau);  // motion-space torque P tau; eq. (25) = (P B)^+ of it
   return true;
 }
 

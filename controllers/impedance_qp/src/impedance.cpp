@@ -51,11 +51,26 @@ Eigen::Matrix<double, M, 1> impedance_force(const Eigen::Matrix<double, M, kNv>&
                                             double relative_damping,
                                             Eigen::Matrix<double, M, M>& Lambda_c) noexcept {
   using MatM = Eigen::Matrix<double, M, M>;
-  using VecM = Eigen::Matrix<double, M, 1>;
   const Eigen::Matrix<double, M, kNv> JMP = J * Mc_inv_P;
   const MatM inv_Lambda = JMP * J.transpose();                // Jx Mc^-1 P Jx'
-  Lambda_c = robust_inverse<M>(0.5 * (inv_Lambda + inv_Lambda.transpose()), relative_damping);
-  const VecM hc = Lambda_c * (J * y - Jdot_v);                // eq. (15)-(16)
+  return impedance_force<M>(MatM(0.5 * (inv_Lambda + inv_Lambda.transpose())),
+                            Eigen::Matrix<double, M, 1>(J * y - Jdot_v), e, edot, xdd_d, K, D,
+                            relative_damping, Lambda_c);
+}
+
+template <int M>
+Eigen::Matrix<double, M, 1> impedance_force(const Eigen::Matrix<double, M, M>& inv_Lambda,
+                                            const Eigen::Matrix<double, M, 1>& bias,
+                                            const Eigen::Matrix<double, M, 1>& e,
+                                            const Eigen::Matrix<double, M, 1>& edot,
+                                            const Eigen::Matrix<double, M, 1>& xdd_d,
+                                            const Eigen::Matrix<double, M, 1>& K,
+                                            const Eigen::Matrix<double, M, 1>& D,
+                                            double relative_damping,
+                                            Eigen::Matrix<double, M, M>& Lambda_c) noexcept {
+  using VecM = Eigen::Matrix<double, M, 1>;
+  Lambda_c = robust_inverse<M>(inv_Lambda, relative_damping);
+  const VecM hc = Lambda_c * bias;                            // eq. (15)-(16)
   VecM F = hc + Lambda_c * xdd_d;                             // eq. (18)
   F -= D.cwiseProduct(edot) + K.cwiseProduct(e);
   return F;
@@ -71,6 +86,17 @@ template Eigen::Matrix<double, 3, 1> impedance_force<3>(
 template Eigen::Matrix<double, 6, 1> impedance_force<6>(
     const Eigen::Matrix<double, 6, kNv>&, const Eigen::Matrix<double, 6, 1>&, const Mat18&,
     const Vec18&, const Eigen::Matrix<double, 6, 1>&, const Eigen::Matrix<double, 6, 1>&,
+    const Eigen::Matrix<double, 6, 1>&, const Eigen::Matrix<double, 6, 1>&,
+    const Eigen::Matrix<double, 6, 1>&, double, Eigen::Matrix<double, 6, 6>&) noexcept;
+
+template Eigen::Matrix<double, 3, 1> impedance_force<3>(
+    const Eigen::Matrix<double, 3, 3>&, const Eigen::Matrix<double, 3, 1>&,
+    const Eigen::Matrix<double, 3, 1>&, const Eigen::Matrix<double, 3, 1>&,
+    const Eigen::Matrix<double, 3, 1>&, const Eigen::Matrix<double, 3, 1>&,
+    const Eigen::Matrix<double, 3, 1>&, double, Eigen::Matrix<double, 3, 3>&) noexcept;
+template Eigen::Matrix<double, 6, 1> impedance_force<6>(
+    const Eigen::Matrix<double, 6, 6>&, const Eigen::Matrix<double, 6, 1>&,
+    const Eigen::Matrix<double, 6, 1>&, const Eigen::Matrix<double, 6, 1>&,
     const Eigen::Matrix<double, 6, 1>&, const Eigen::Matrix<double, 6, 1>&,
     const Eigen::Matrix<double, 6, 1>&, double, Eigen::Matrix<double, 6, 6>&) noexcept;
 

@@ -68,9 +68,14 @@ int Solver::most_violated(const Problem& p) {
   const unsigned char* active = is_active_.data();
   double worst = -settings_.primal_tolerance;
   int code = -1;
+  // A_in x from the column-major copy made by solve_once: n axpys of length n_in.
+  double* axv = ax_.data();
+  const double* a_col = a_col_.data();
+  for (int i = 0; i < n_in; ++i) axv[i] = 0.0;
+  detail::gemv_add(a_col, n_in, x, n, axv, n_in);
   for (int i = 0; i < n_in; ++i) {
     const double scale = inv_norm_in_[i];
-    const double ax = detail::dot(p.A_in.data() + idx(i) * idx(n), x, n);
+    const double ax = axv[i];
     const int lower = 2 * (n_eq + i);
     const double v_lo = (ax - p.lb_in[i]) * scale;
     if (v_lo < worst && active[lower] == 0 && v_lo < -threshold_[idx(lower)]) {

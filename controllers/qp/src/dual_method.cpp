@@ -70,9 +70,22 @@ Status Solver::solve_once(const Problem& p, bool warm) {
   std::memset(is_active_.data(), 0, 2 * idx(n_eq + n_in + n));
   std::fill(threshold_.begin(), threshold_.end(), settings_.primal_tolerance);
   relaxed_ = 0;
+  // A_in column by column, so that most_violated forms A_in x with contiguous axpys over
+  // the rows (vectorized) instead of n_in short dot products; the squared row norms the
+  // same way.
+  double* a_col = a_col_.data();
+  double* sq = ax_.data();
   for (int i = 0; i < n_in; ++i) {
-    const double norm = std::sqrt(detail::dot(p.A_in.data() + idx(i) * idx(n),
-                                              p.A_in.data() + idx(i) * idx(n), n));
+    const double* a = p.A_in.data() + idx(i) * idx(n);
+    for (int j = 0; j < n; ++j) a_col[idx(j) * idx(n_in) + idx(i)] = a[j];
+    sq[i] = 0.0;
+  }
+  for (int j = 0; j < n; ++j) {
+    const double* cj = a_col + idx(j) * idx(n_in);
+    for (int i = 0; i < n_in; ++i) sq[i] += cj[i] * cj[i];
+  }
+  for (int i = 0; i < n_in; ++i) {
+    const double norm = std::sqrt(sq[i]);
     if (norm > 0.0) {
       inv_norm_in_[i] = 1.0 / norm;
     } else {
@@ -152,11 +165,9 @@ Status Solver::solve_once(const Problem& p, bool warm) {
       // Step 2(a): d = J' n+, primal direction z = J2 d2, dual direction r = R^-1 d1.
       constraint_normal_product(p, code, d);
       double tail = 0.0;
+      for (int j = q; j < n; ++j) tail += d[j] * d[j];
       for (int i = 0; i < n; ++i) z[i] = 0.0;
-      for (int j = q; j < n; ++j) {
-        tail += d[j] * d[j];
-        detail::axpy(d[j], jm + j * n, z, n);
-      }
+      detail::gemv_add(jm + q * n, n, d + q, n - q, z, n);
       const double head = detail::dot(d, d, q);
       for (int i = 0; i < q; ++i) r[i] = d[i];
       for (int k = q - 1; k >= 0; --k) {

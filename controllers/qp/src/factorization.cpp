@@ -3,6 +3,7 @@
 // with N_A the q active constraint normals (columns). Then J1 R = H^-1 N_A, J2 spans the
 // H-orthogonal complement of the active normals, and J J' = H^-1.
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 
@@ -35,9 +36,14 @@ bool Solver::factorize_hessian(const Problem& problem) {
   return true;
 }
 
-// d = J' n+ on entry (overwritten). Rotates d(q..n-1) onto d(q) from the bottom up,
-// applying each rotation to the matching pair of J's columns, so that the new J' n+ has
-// zeros below q; then (d(0..q)) is the new column q of R.
+// d = J' n+ on entry (overwritten). One Householder reflection of J's columns q..n-1,
+// H = I - beta v v' with v = d(q..n-1) - sigma e_q, maps d(q..n-1) onto sigma e_q
+// (|sigma| = |d(q..n-1)|, the sign opposite to d(q) so that v has no cancellation); J H
+// keeps J J' = H^-1 and gives (J H)' n+ = H d, zero below q. Column q is then negated if
+// sigma < 0, so that R's diagonal stays positive, and (d(0..q)) is the new column q of R.
+// (One square root and one division per added constraint; the equivalent sequence of
+// Givens rotations of the pairs (j-1, j) costs one of each per rotation, in a dependent
+// chain.)
 bool Solver::add_to_factorization(double* d) {
   const int n = dims_.n;
   const int q = q_;
@@ -48,13 +54,26 @@ bool Solver::add_to_factorization(double* d) {
   const double tol = settings_.dependency_tolerance;
   if (!(tail > tol * tol * (head + tail))) return false;  // n+ in span of the active set
 
-  double* jm = J_.data();
-  for (int j = n - 1; j > q; --j) {
-    if (d[j] == 0.0) continue;
-    Givens g;
-    d[j - 1] = detail::make_givens(d[j - 1], d[j], g);
-    d[j] = 0.0;
-    detail::rotate_columns(jm + (j - 1) * n, jm + j * n, g, n);
+  bool below = false;
+  for (int j = q + 1; j < n; ++j) below |= d[j] != 0.0;
+  if (below) {
+    double* jm = J_.data();
+    const double alpha = d[q];
+    const double norm = std::sqrt(tail);
+    const double sigma = alpha > 0.0 ? -norm : norm;
+    d[q] = alpha - sigma;                        // v, in place of d(q..n-1)
+    const double beta = 1.0 / (norm * (norm + std::abs(alpha)));  // 2 / v'v
+    double* w = w_.data();                       // w = J2 v
+    for (int i = 0; i < n; ++i) w[i] = 0.0;
+    detail::gemv_add(jm + q * n, n, d + q, n - q, w, n);
+    for (int j = q; j < n; ++j) detail::axpy(-beta * d[j], w, jm + j * n, n);
+    for (int j = q + 1; j < n; ++j) d[j] = 0.0;
+    d[q] = sigma;
+    if (sigma < 0.0) {
+      double* jq = jm + q * n;
+      for (int i = 0; i < n; ++i) jq[i] = -jq[i];
+      d[q] = -sigma;
+    }
     j_triangular_ = false;
   }
   double* rq = R_.data() + q * n;
@@ -122,9 +141,13 @@ void Solver::solve_on_active_set(const Problem& problem) {
   // While J is still L^-T (upper triangular), column j has only j + 1 nonzeros.
   const bool tri = j_triangular_;
   for (int j = 0; j < n; ++j) c[j] = detail::dot(jm + j * n, g, tri ? j + 1 : n);
+  // x = sum_j alpha_j J(:, j), alpha = [w1; -c2] (z_ is free here); with J triangular the
+  // columns' zeros below the diagonal add nothing.
+  double* alpha = z_.data();
+  for (int j = 0; j < q; ++j) alpha[j] = w[j];
+  for (int j = q; j < n; ++j) alpha[j] = -c[j];
   for (int i = 0; i < n; ++i) x[i] = 0.0;
-  for (int j = 0; j < q; ++j) detail::axpy(w[j], jm + j * n, x, tri ? j + 1 : n);
-  for (int j = q; j < n; ++j) detail::axpy(-c[j], jm + j * n, x, tri ? j + 1 : n);
+  detail::gemv_add(jm, n, alpha, n, x, n);
   // u = R^-1 (w + c1) (back substitution, column-oriented).
   for (int i = 0; i < q; ++i) u[i] = w[i] + c[i];
   for (int k = q - 1; k >= 0; --k) {

@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
+#include <cstring>
 
 namespace legd::qp::detail {
 
@@ -32,17 +34,53 @@ inline void axpy(double alpha, const double* x, double* y, int n) {
   for (int i = 0; i < n; ++i) y[i] += alpha * x[i];
 }
 
+/// y[0..n) += sum_{j < m} alpha[j] * a[j * lda + 0..n): a combination of m columns. The
+/// partial sums of each block of 8 (then 4, 1) entries of y stay in registers over all m
+/// columns; m separate axpys into the same y would instead pass every partial sum through
+/// memory (a store-to-load chain per column), which at n ~ 12 costs more than the flops.
+/// Each entry is summed in the same order as by the m axpys, so the result is the same.
+inline void gemv_add(const double* __restrict a, long lda, const double* __restrict alpha, int m,
+                     double* __restrict y, int n) {
+  int i = 0;
+  for (; i + 8 <= n; i += 8) {
+    double s[8];
+    for (int l = 0; l < 8; ++l) s[l] = y[i + l];
+    for (int j = 0; j < m; ++j) {
+      const double aj = alpha[j];
+      const double* c = a + j * lda + i;
+      for (int l = 0; l < 8; ++l) s[l] += aj * c[l];
+    }
+    for (int l = 0; l < 8; ++l) y[i + l] = s[l];
+  }
+  for (; i + 4 <= n; i += 4) {
+    double s[4];
+    for (int l = 0; l < 4; ++l) s[l] = y[i + l];
+    for (int j = 0; j < m; ++j) {
+      const double aj = alpha[j];
+      const double* c = a + j * lda + i;
+      for (int l = 0; l < 4; ++l) s[l] += aj * c[l];
+    }
+    for (int l = 0; l < 4; ++l) y[i + l] = s[l];
+  }
+  for (; i < n; ++i) {
+    double s = y[i];
+    for (int j = 0; j < m; ++j) s += alpha[j] * a[j * lda + i];
+    y[i] = s;
+  }
+}
+
 /// In-place lower Cholesky of the n x n column-major matrix `a` (lower triangle read and
 /// overwritten; the strict upper triangle is left as it was). Returns false when a pivot
 /// is not finite or below `min_pivot`.
 inline bool cholesky_lower(double* a, int n, double min_pivot) {
   for (int j = 0; j < n; ++j) {
     double* cj = a + j * n;
-    // Left-looking: column j minus the contributions of columns 0..j-1.
-    for (int k = 0; k < j; ++k) {
-      const double* ck = a + k * n;
-      const double ljk = ck[j];
-      for (int i = j; i < n; ++i) cj[i] -= ljk * ck[i];
+    // Left-looking: column j minus the contributions of columns 0..j-1 (in blocks of 16).
+    for (int k0 = 0; k0 < j; k0 += 16) {
+      const int m = j - k0 < 16 ? j - k0 : 16;
+      double minus_l[16];
+      for (int t = 0; t < m; ++t) minus_l[t] = -a[(k0 + t) * n + j];
+      gemv_add(a + k0 * n + j, n, minus_l, m, cj + j, n - j);
     }
     const double pivot = cj[j];
     if (!(pivot > min_pivot) || !std::isfinite(pivot)) return false;
@@ -63,10 +101,13 @@ inline void inverse_transpose_lower(const double* __restrict l, double* __restri
   for (int c = 0; c < n; ++c) {
     double* __restrict y = j_out + c * n;
     for (int i = 0; i < n; ++i) y[i] = 0.0;
-    for (int k = 0; k < c; ++k) {
-      const double lck = l[k * n + c];
-      const double* __restrict jk = j_out + k * n;
-      for (int i = 0; i <= k; ++i) y[i] -= lck * jk[i];
+    // y(0..c) -= sum_k L(c, k) J(:, k); J(i, k) = 0 for i > k, so the full length c adds
+    // exact zeros where the triangle has none.
+    for (int k0 = 0; k0 < c; k0 += 16) {
+      const int m = c - k0 < 16 ? c - k0 : 16;
+      double minus_l[16];
+      for (int t = 0; t < m; ++t) minus_l[t] = -l[(k0 + t) * n + c];
+      gemv_add(j_out + k0 * n, n, minus_l, m, y, c);
     }
     y[c] = 1.0;
     const double inv = 1.0 / l[c * n + c];
@@ -74,19 +115,35 @@ inline void inverse_transpose_lower(const double* __restrict l, double* __restri
   }
 }
 
-/// False if any of the n values is NaN or +-inf. (A boolean reduction, not a sum, so that
-/// the compiler may vectorize it without reassociating floating-point adds.)
+/// False if any of the n values is NaN or +-inf. On the bit patterns: a value is not finite
+/// exactly when its exponent field is all ones, i.e. when (bits & exponent) + 2^52 carries
+/// into the sign bit; OR-ing those sums is plain 64-bit integer work that SSE2 vectorizes
+/// (the floating-point forms of the test do not vectorize without reassociation).
 inline bool all_finite(const double* v, long n) {
-  bool ok = true;
-  for (long i = 0; i < n; ++i) ok &= (v[i] * 0.0 == 0.0);  // inf * 0 and NaN * 0 are NaN
-  return ok;
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000ull;
+  constexpr std::uint64_t kCarry = 0x0010000000000000ull;
+  std::uint64_t acc = 0;
+  for (long i = 0; i < n; ++i) {
+    std::uint64_t bits;
+    std::memcpy(&bits, v + i, sizeof bits);
+    acc |= (bits & kExponent) + kCarry;
+  }
+  return (acc >> 63) == 0;
 }
 
-/// True if any of the n values is NaN (infinities allowed).
+/// True if any of the n values is NaN (infinities allowed): exponent all ones and a nonzero
+/// mantissa, i.e. (bits without the sign) > the bit pattern of +inf.
 inline bool any_nan(const double* v, long n) {
-  bool nan = false;
-  for (long i = 0; i < n; ++i) nan |= v[i] != v[i];
-  return nan;
+  constexpr std::uint64_t kMagnitude = 0x7fffffffffffffffull;
+  constexpr std::uint64_t kInfBits = 0x7ff0000000000000ull;
+  std::uint64_t acc = 0;
+  for (long i = 0; i < n; ++i) {
+    std::uint64_t bits;
+    std::memcpy(&bits, v + i, sizeof bits);
+    // (kInfBits - magnitude) wraps to a value with the sign bit set iff magnitude > inf.
+    acc |= kInfBits - (bits & kMagnitude);
+  }
+  return (acc >> 63) != 0;
 }
 
 /// A Givens rotation [c s; -s c] that maps (a, b) to (h, 0); returns h.
@@ -101,8 +158,9 @@ inline double make_givens(double a, double b, Givens& g) {
     g = {};
     return 0.0;
   }
-  g.c = a / h;
-  g.s = b / h;
+  const double inv = 1.0 / h;
+  g.c = a * inv;
+  g.s = b * inv;
   return h;
 }
 

@@ -35,6 +35,8 @@ Solver::Solver(Dimensions capacity, Settings settings)
   u_.setZero(n);
   w_.setZero(n);
   inv_norm_in_.setZero(capacity.n_in);
+  a_col_.setZero(static_cast<Eigen::Index>(capacity.n_in) * n);
+  ax_.setZero(capacity.n_in);
   threshold_.assign(2 * idx(capacity.n_eq + capacity.n_in + capacity.n), 0.0);
   active_.assign(idx(capacity.n), 0);
   is_active_.assign(2 * idx(capacity.n_eq + capacity.n_in + capacity.n), 0);

@@ -54,4 +54,18 @@ Eigen::Matrix<double, M, 1> impedance_force(const Eigen::Matrix<double, M, kNv>&
                                             double relative_damping,
                                             Eigen::Matrix<double, M, M>& Lambda_c) noexcept;
 
+/// The same from the task's inverse inertia Jx Mc^-1 P Jx' (symmetric; e.g.
+/// ProjectedDynamics::task_inverse_inertia) and its bias Jx y - Jxdot qdot: what the form
+/// above computes from Mc^-1 P and y.
+template <int M>
+Eigen::Matrix<double, M, 1> impedance_force(const Eigen::Matrix<double, M, M>& inv_Lambda,
+                                            const Eigen::Matrix<double, M, 1>& bias,
+                                            const Eigen::Matrix<double, M, 1>& e,
+                                            const Eigen::Matrix<double, M, 1>& edot,
+                                            const Eigen::Matrix<double, M, 1>& xdd_d,
+                                            const Eigen::Matrix<double, M, 1>& K,
+                                            const Eigen::Matrix<double, M, 1>& D,
+                                            double relative_damping,
+                                            Eigen::Matrix<double, M, M>& Lambda_c) noexcept;
+
 }  // namespace legd::impedance_qp

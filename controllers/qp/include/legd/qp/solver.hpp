@@ -8,7 +8,8 @@
 //     use(solver.x());
 //
 // The method (docs/qp.md): Cholesky H = L L' once per solve, J = L^-T Q and the upper
-// triangular R of the active normals kept up to date by Givens rotations as constraints
+// triangular R of the active normals kept up to date (a Householder reflection per added
+// constraint, Givens rotations per dropped one) as constraints
 // enter and leave; each iteration picks the most violated constraint, steps along the
 // primal direction z = J2 J2' n+ and the dual direction r = R^-1 J1' n+, with the dual step
 // length t1 (a multiplier reaching zero: drop) and the primal one t2 (the constraint
@@ -114,6 +115,8 @@ class Solver {
   Eigen::VectorXd u_;   // multipliers of the active constraints, in active-set order
   Eigen::VectorXd w_;   // scratch
   Eigen::VectorXd inv_norm_in_;  // 1 / |row i of A_in|
+  Eigen::VectorXd a_col_;        // A_in column-major (n_in x n), copied once per solve
+  Eigen::VectorXd ax_;           // A_in x (n_in), scratch of most_violated
 
   // Active set: constraint codes (see solver.cpp), equalities in [0, q_eq_).
   std::vector<int> active_;
