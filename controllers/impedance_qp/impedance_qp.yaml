@@ -26,11 +26,14 @@ compensation:
   time_constant: 0.05         # [s] low-pass of the estimate F_hat = K_d e
   ramp: 0.5                   # [s] blend-in of the latched estimate
 gait:
-  period: 2.4                 # [s] one crawl cycle (four swings)
+  period: 2.8                 # [s] one crawl cycle (four swings)
   shift_fraction: 0.5         # of each leg's slot spent moving the COM before the swing
   step_height: 0.08           # [m] swing apex
   min_margin: 0.03            # [m] least COM-to-edge distance of a support triangle to lift a leg
   shift_margin: 0.04          # [m] COM-to-edge distance the COM shift aims for
+  swing_com_motion: true      # during a swing, move the COM (inside the triangle) toward the next target
+  reference_centroid: true    # footholds about the integral of the commanded velocity (no start-up lag)
+  max_catch_up: 0.25          # catching up may lengthen a step to (1 + this) v period, [0, 1]
   max_speed: 0.15             # [m/s] commanded planar speed is clamped to this
   max_yaw_rate: 0.5           # [rad/s]
   foot_offset: [0.46, 0.246]  # [m] |x|, |y| of the nominal footholds, heading frame

@@ -145,12 +145,16 @@ PluginConfig load_config(const std::string& path) {
   }
   if (const YAML::Node n = root["gait"]) {
     r.only(n, "gait", {"period", "shift_fraction", "step_height", "min_margin", "shift_margin", "max_speed",
-                       "max_yaw_rate", "foot_offset", "order"});
+                       "max_yaw_rate", "foot_offset", "order", "swing_com_motion",
+                       "reference_centroid", "max_catch_up"});
     r.opt(n, "period", "gait", g.period, 0.4, 20.0, "s");
     r.opt(n, "shift_fraction", "gait", g.shift_fraction, 0.05, 0.9, "");
     r.opt(n, "step_height", "gait", g.step_height, 0.0, 0.25, "m");
     r.opt(n, "min_margin", "gait", g.min_margin, 0.0, 0.2, "m");
     r.opt(n, "shift_margin", "gait", g.shift_margin, 0.0, 0.2, "m");
+    r.opt_bool(n, "swing_com_motion", "gait", g.swing_com_motion);
+    r.opt_bool(n, "reference_centroid", "gait", g.reference_centroid);
+    r.opt(n, "max_catch_up", "gait", g.max_catch_up, 0.0, 1.0, "");
     r.opt(n, "max_speed", "gait", g.max_speed, 0.0, 1.0, "m/s");
     r.opt(n, "max_yaw_rate", "gait", g.max_yaw_rate, 0.0, 2.0, "rad/s");
     Eigen::Vector2d off(g.foot_offset[0], g.foot_offset[1]);

@@ -112,6 +112,38 @@ Vec3 CrawlGait::centroid(StanceMask m) const noexcept {
   return n > 0 ? Vec3(c / n) : c;
 }
 
+Vec3 CrawlGait::centroid_of(const std::array<Vec3, kFeet>& feet) noexcept {
+  Vec3 c = (feet[0] + feet[1] + feet[2] + feet[3]) / 4.0;
+  c.z() = 0.0;
+  return c;
+}
+
+Vec3 CrawlGait::inset_target(const std::array<Vec3, kFeet>& feet, int leg, const Vec3& p) const noexcept {
+  std::array<Vec3, 3> v{};
+  int n = 0;
+  for (int f = 0; f < kFeet; ++f)
+    if (f != leg) v[static_cast<std::size_t>(n++)] = feet[static_cast<std::size_t>(f)];
+  return project_on_inset_triangle(v[0], v[1], v[2], std::max(s_.shift_margin, s_.min_margin), p);
+}
+
+void CrawlGait::evaluate_com(double t, GaitTargets& o) const noexcept {
+  // Quintic from com_from_ to com_to_ over [shift_start_, shift_start_ + shift_duration_],
+  // then hold (xy; z is set separately).
+  double sg = 1.0, dsg = 0.0, ddsg = 0.0;
+  if (shift_duration_ > 1e-6) {
+    quintic(std::clamp((t - shift_start_) / shift_duration_, 0.0, 1.0), sg, dsg, ddsg);
+  }
+  const Vec3 d = com_to_ - com_from_;
+  const double T = std::max(shift_duration_, 1e-6);
+  const double z = o.com.z(), vz = o.com_vel.z(), az = o.com_acc.z();
+  o.com = com_from_ + sg * d;
+  o.com_vel = (dsg / T) * d;
+  o.com_acc = (ddsg / (T * T)) * d;
+  o.com.z() = z;
+  o.com_vel.z() = vz;
+  o.com_acc.z() = az;
+}
+
 void CrawlGait::reset(double t, const std::array<Vec3, kFeet>& feet, const Vec3& com, double yaw) noexcept {
   feet_ = feet;
   walking_ = false;
@@ -139,12 +171,7 @@ void CrawlGait::start_slot(double t, const GaitCommand& /*cmd*/) noexcept {
   com_from_ = Vec3(out_.com.x(), out_.com.y(), 0.0);
   // Target: the point of the support triangle, inset by shift_margin, closest to the
   // centroid of the four feet (the least COM travel that leaves the margin).
-  std::array<Vec3, 3> v{};
-  int n = 0;
-  for (int f = 0; f < kFeet; ++f)
-    if (f != leg) v[static_cast<std::size_t>(n++)] = feet_[static_cast<std::size_t>(f)];
-  com_to_ = project_on_inset_triangle(v[0], v[1], v[2], std::max(s_.shift_margin, s_.min_margin),
-                                      centroid(kAllStance));
+  com_to_ = inset_target(feet_, leg, centroid(kAllStance));
   hold_ = support_margin(feet_, tri, com_to_) < s_.min_margin - 1e-9;
   shift_start_ = t;
   shift_duration_ = s_.shift_fraction * slot_duration();
@@ -182,10 +209,16 @@ const GaitTargets& CrawlGait::update(double t, const GaitCommand& cmd_in,
   } else if (cmd.walk) {
     feet_ = feet;
     walking_ = true;
+    c_ref_ = centroid(kAllStance);
+    c_ref_.z() = 0.0;
     start_slot(t, cmd);
   }
 
-  if (walking_) yaw_ += cmd.yaw_rate * dt;
+  if (walking_) {
+    // Reference centroid: the integral of the commanded velocity since the walk started.
+    c_ref_ += rotate_z(yaw_, Vec3(cmd.v_x, cmd.v_y, 0.0)) * dt;
+    yaw_ += cmd.yaw_rate * dt;
+  }
   GaitTargets& o = out_;
   o.stance = kAllStance;
   o.swing_leg = -1;
@@ -198,16 +231,8 @@ const GaitTargets& CrawlGait::update(double t, const GaitCommand& cmd_in,
   }
 
   // COM: quintic from com_from_ to com_to_ over the shift, then hold.
-  double sg = 1.0, dsg = 0.0, ddsg = 0.0;
-  if (shift_duration_ > 1e-6) {
-    quintic(std::clamp((t - shift_start_) / shift_duration_, 0.0, 1.0), sg, dsg, ddsg);
-  }
-  const Vec3 d = com_to_ - com_from_;
-  const double T = std::max(shift_duration_, 1e-6);
   const double z = o.com.z();
-  o.com = com_from_ + sg * d;
-  o.com_vel = (dsg / T) * d;
-  o.com_acc = (ddsg / (T * T)) * d;
+  evaluate_com(t, o);
 
   // Base height: rate-limited (0.1 m/s) toward mean stance-foot height + nominal + offset.
   double ground = 0.0;
@@ -236,21 +261,60 @@ const GaitTargets& CrawlGait::update(double t, const GaitCommand& cmd_in,
   if (!swing_planned_) {
     // Lift-off: foothold c + v_W L + R(yaw + yaw_rate L) r_leg, L = 5/8 period.
     const double L = 0.625 * s_.period;
-    Vec3 c = centroid(kAllStance);
     const Vec3 v_W = rotate_z(yaw_, Vec3(cmd.v_x, cmd.v_y, 0.0));
     const double sx = (leg == 0 || leg == 1) ? 1.0 : -1.0;  // LF, RF front
     const double sy = (leg == 0 || leg == 2) ? 1.0 : -1.0;  // LF, LH left
     const Vec3 r(sx * s_.foot_offset[0], sy * s_.foot_offset[1], 0.0);
+    Vec3 c = centroid(kAllStance);
+    c.z() = 0.0;
     Vec3 p1 = c + L * v_W + rotate_z(yaw_ + cmd.yaw_rate * L, r);
+    // Reference centroid: footholds about c_ref (the integral of the commanded velocity
+    // since the walk started) instead of the measured centroid c, so the feet, and the
+    // torso with them, advance by the commanded displacement: no start-up lag, and landing
+    // errors do not accumulate. c_ref is kept within one slot of travel of c (a robot held
+    // back is not overstretched), and the lead may lengthen a step along v to at most
+    // (1 + max_catch_up) v period (or the measured rule's step if that is longer).
+    const double speed_W = v_W.norm();
+    Vec3 lead = c_ref_ - c;
+    const double max_lead = speed_W * slot_duration();
+    if (lead.norm() > max_lead) {
+      lead *= max_lead / lead.norm();
+      c_ref_ = c + lead;
+    }
+    if (s_.reference_centroid && speed_W > 1e-9) {
+      const Vec3 u = v_W / speed_W;
+      const Vec3& p0 = feet_[static_cast<std::size_t>(leg)];
+      const double stride = (p1 - p0).head<2>().dot(u.head<2>());
+      const double limit = std::max(stride, (1.0 + s_.max_catch_up) * speed_W * s_.period);
+      const double along = lead.head<2>().dot(u.head<2>());
+      const double a = stride + along > limit && along > 1e-12 ? std::max(0.0, (limit - stride) / along) : 1.0;
+      p1 += a * lead;
+    }
     p1.z() = feet_[static_cast<std::size_t>(leg)].z();
     swing_.p0 = feet_[static_cast<std::size_t>(leg)];
     swing_.p1 = p1;
     swing_.height = s_.step_height;
     swing_.duration = slot_duration() - shift_time;
     swing_planned_ = true;
+    if (s_.swing_com_motion) {
+      // Pre-shift: while the leg swings, move the COM inside this slot's inset triangle to
+      // the point closest to the next slot's COM target (computed with the planned
+      // foothold), so the four-feet shift that follows only covers the rest. Both ends lie
+      // in the (convex) inset triangle, so the margin never drops below shift_margin.
+      std::array<Vec3, kFeet> next = feet_;
+      next[static_cast<std::size_t>(leg)] = p1;
+      const Vec3 next_target = inset_target(next, s_.order[static_cast<std::size_t>((slot_ + 1) % 4)],
+                                            centroid_of(next));
+      const Vec3 here = Vec3(o.com.x(), o.com.y(), 0.0);
+      com_from_ = here;
+      com_to_ = inset_target(feet_, leg, next_target);
+      shift_start_ = t;
+      shift_duration_ = swing_.duration;
+    }
   }
   o.phase = GaitPhase::kSwing;
   o.swing_leg = leg;
+  if (s_.swing_com_motion) evaluate_com(t, o);
   o.stance = kAllStance & ~(1u << leg);
   const std::size_t l = static_cast<std::size_t>(leg);
   swing_.evaluate(local - shift_time, o.foot[l], o.foot_vel[l], o.foot_acc[l]);

@@ -3,6 +3,7 @@
 // one swing leg at a time in the configured order, progress at the commanded velocity.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -170,6 +171,80 @@ TEST(CrawlGait, StandHoldsAllFeetAndCentresTheCom) {
   for (int i = 300; i < 1000; ++i) gait.update(t0 + i * 0.0025, stand, feet);
   EXPECT_EQ(gait.targets().phase, GaitPhase::kStand);
   EXPECT_EQ(gait.targets().stance, kAllStance);
+}
+
+// A walk from rest with feet placed exactly where planned: per slot, the centroid of the
+// feet at lift-off, the step length along x, the peak COM-target acceleration (xy) and the
+// least support margin while a leg swings.
+struct StartStats {
+  std::vector<double> centroid_x;  // at each lift-off
+  std::vector<double> lift_t;
+  double max_step = 0.0;
+  double max_com_acc = 0.0;
+  double min_swing_margin = 1e9;
+};
+
+StartStats walk_from_rest(const GaitSettings& gs, double vx, double duration) {
+  const double dt = 0.0025;
+  CrawlGait gait(gs);
+  std::array<Vec3, kFeet> feet{Vec3(0.46, 0.246, 0), Vec3(0.46, -0.246, 0), Vec3(-0.46, 0.246, 0),
+                               Vec3(-0.46, -0.246, 0)};
+  gait.reset(0.0, feet, Vec3(0.0, 0.0, 0.47), 0.0);
+  const GaitCommand cmd{true, vx, 0.0, 0.0, 0.0};
+  StartStats s;
+  int last_leg = -1;
+  const int ticks = static_cast<int>(duration / dt);
+  for (int i = 1; i <= ticks; ++i) {
+    const GaitTargets& t = gait.update(i * dt, cmd, feet);
+    Vec3 a = t.com_acc;
+    a.z() = 0.0;
+    s.max_com_acc = std::max(s.max_com_acc, a.norm());
+    if (t.phase == GaitPhase::kSwing) {
+      const std::size_t l = static_cast<std::size_t>(t.swing_leg);
+      if (t.swing_leg != last_leg) {
+        s.centroid_x.push_back((feet[0].x() + feet[1].x() + feet[2].x() + feet[3].x()) / 4.0);
+        s.lift_t.push_back(i * dt);
+        s.max_step = std::max(s.max_step, gait.swing().p1.x() - gait.swing().p0.x());
+      }
+      s.min_swing_margin = std::min(s.min_swing_margin, t.margin);
+      feet[l] = t.foot[l];
+    }
+    last_leg = t.phase == GaitPhase::kSwing ? t.swing_leg : -1;
+  }
+  return s;
+}
+
+TEST(CrawlGait, ReferenceCentroidAdvancesAtTheCommandFromTheFirstCycle) {
+  const double v = 0.1;
+  GaitSettings gs;
+  const StartStats ref = walk_from_rest(gs, v, 6 * gs.period);
+  gs.reference_centroid = false;
+  const StartStats meas = walk_from_rest(gs, v, 6 * gs.period);
+  ASSERT_GE(ref.centroid_x.size(), 20u);
+  // With the reference centroid the feet centroid at every lift-off from the fourth cycle
+  // on is the integral of the command, v t (the walk starts at t = 0): the start-up lag is
+  // made up (within the catch-up limit) in the first three cycles.
+  for (std::size_t k = 12; k < ref.centroid_x.size(); ++k)
+    EXPECT_NEAR(ref.centroid_x[k], v * ref.lift_t[k], 1e-3) << "lift-off " << k;
+  // The measured-centroid rule keeps a lag of about half a slot of travel.
+  const std::size_t last = meas.centroid_x.size() - 1;
+  EXPECT_LT(meas.centroid_x[last], v * meas.lift_t[last] - 0.25 * v * gs.period / 4.0);
+  // Catching up lengthens a step along v to at most (1 + max_catch_up) v period, or to the
+  // measured rule's step where that is longer (the legs that step last in the first cycle
+  // are left furthest behind): bounded by 1.4 v period here.
+  EXPECT_LE(ref.max_step, 1.4 * v * gs.period);
+}
+
+TEST(CrawlGait, SwingComMotionLowersThePeakComAcceleration) {
+  GaitSettings gs;
+  const StartStats on = walk_from_rest(gs, 0.1, 6 * gs.period);
+  gs.swing_com_motion = false;
+  const StartStats off = walk_from_rest(gs, 0.1, 6 * gs.period);
+  // Moving the COM inside the support triangle during the swing splits the long diagonal
+  // shift: the planned COM acceleration peaks lower, and the margin while swinging stays
+  // at least shift_margin (both ends of the pre-shift lie in the inset triangle).
+  EXPECT_LT(on.max_com_acc, 0.8 * off.max_com_acc) << on.max_com_acc << " vs " << off.max_com_acc;
+  EXPECT_GE(on.min_swing_margin, gs.shift_margin - 1e-9);
 }
 
 }  // namespace

@@ -1,15 +1,14 @@
 # The scenarios of tools/scenario/scenarios in their short (CI) form, label `scenario`.
 # Each run writes its CSV and PNG to this build folder.
-# walk and load_walk are left out until they pass. walk: its torso rides ~9 mm high while crawling (height
-# RMS 10.5 mm over 20 s) and it averages 0.096 m/s from rest; load_walk falls (walking
-# with 10 kg uncompensated). docs/results.md, "Scenarios".
+# load_walk is left out: it fails (walking with 10 kg uncompensated falls; a controller
+# limitation, docs/results.md, "Scenarios").
 if(NOT TARGET legd-scenario)
   return()
 endif()
 if(NOT TARGET legd-scenario)
   return()
 endif()
-foreach(name IN ITEMS stand push load)
+foreach(name IN ITEMS stand push load walk)
   add_test(NAME scenario.${name}
            COMMAND legd-scenario ${PROJECT_SOURCE_DIR}/tools/scenario/scenarios/${name}.yaml
                    --short --out ${CMAKE_CURRENT_BINARY_DIR}

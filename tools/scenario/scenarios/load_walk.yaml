@@ -1,12 +1,16 @@
 # load while walking (issue 4, paper Fig. 5-6, walking part): 10 kg added to the torso at
 # 1 s (unknown to the controller), crawl 0.1 m/s from 2 s without compensation, then
 # compensation switched on through the plugin parameter while walking (at 9.2 s).
-# Reported: e_z and F_hat_z before (4.4-9.2 s, two crawl cycles) and after (10.4 s-end).
+# Reported: e_z and F_hat_z before (4.4-9.2 s) and after (10.4 s-end).
 # After: mean |e_z| < 5 mm and F_hat_z within 10 % of the added weight (-98.1 N).
-# Not in ctest: it fails (a leg touches the ground while walking uncompensated; docs/results.md).
+# Not in ctest: it fails, a limitation of the controller (docs/results.md, "Scenarios"): with
+# 10 kg uncompensated the torso sags 10-13 cm (K_d,z = 1000 N/m), the knee torque bounds
+# (40 Nm) bind in every swing and the robot falls within ~1.8 s of walking; switching the
+# once-latched compensation (eq. 29) on while walking latches the instantaneous K_d e,
+# which the gait's own torso errors and the payload transient corrupt.
 name: load_walk
 duration: 30.4        # 20 s walking after compensation (10.4 to 30.4 s)
-short_duration: 15.2  # 4.8 s (two cycles) after compensation
+short_duration: 15.2  # 4.8 s after compensation
 seed: 1
 initial_state: standing
 robot_config: config/legd.yaml

@@ -1,10 +1,10 @@
 # walk (issue 4): static crawl on flat ground, 0.1 m/s forward for 20 s. No fall, torso
 # height RMS error < 1 cm, heading drift < 5 deg; the mean speed over the whole walk
 # (start from rest included) >= 0.1 m/s. Default controller configuration (compensation off).
-# Not in ctest yet: it fails (docs/scenarios.md, docs/results.md).
+# In ctest (label scenario) with --short: 3 crawl cycles, the same criteria.
 name: walk
 duration: 21.0        # walk from 1 s to 21 s
-short_duration: 8.2   # walk 7.2 s = 3 crawl cycles (period 2.4 s)
+short_duration: 9.4   # walk 8.4 s = 3 crawl cycles (period 2.8 s)
 seed: 1
 initial_state: standing
 robot_config: config/legd.yaml
@@ -19,7 +19,7 @@ metrics:
   - {name: height_rms, kind: ez_rms, from: 1.0, to: end}
   - {name: heading_drift, kind: heading_drift, from: 1.0, to: end}
   - {name: speed, kind: speed, from: 1.0, to: end}          # whole walk, start-up included
-  - {name: speed_after_first_cycle, kind: speed, from: 3.4, to: end}  # reported only
+  - {name: speed_after_first_cycle, kind: speed, from: 3.8, to: end}  # reported only
   - {name: position_error_rms, kind: position_error_rms, from: 1.0, to: end}
   - {name: qp_failures, kind: qp_failures, from: 0.0, to: end}
 criteria:

@@ -48,6 +48,7 @@ struct Sample {
   int qp_status = 0;
   int update_status = 0;
   double qp_cost = 0.0;
+  unsigned long long qp_active = 0;  // active_set[0]: bit 5 f + r foot rows, bit 20 + j torque bounds
   std::array<int, 4> contact_planned{}, contact_true{};
   Eigen::Vector3d v = Eigen::Vector3d::Zero();  // base linear velocity, world
   double omega_z = 0.0;
@@ -146,18 +147,18 @@ void write_csv(const std::filesystem::path& file, const std::vector<Sample>& s) 
   std::ofstream o(file);
   o << "t,px,py,pz,yaw,e_x,e_y,e_z,eo_x,eo_y,eo_z,kz_ez,fhat_x,fhat_y,fhat_z,fhat_rx,fhat_ry,fhat_rz,"
        "qp_status,update_status,qp_cost,plan_LF,plan_RF,plan_LH,plan_RH,touch_LF,touch_RF,touch_LH,"
-       "touch_RH,vx,vy,vz,omega_z,walk,vx_cmd,compensation,payload_kg,push_fz,fallen\n";
+       "touch_RH,vx,vy,vz,omega_z,walk,vx_cmd,compensation,payload_kg,push_fz,fallen,qp_active\n";
   char line[1024];
   for (const auto& x : s) {
     std::snprintf(line, sizeof line,
                   "%.4f,%.6f,%.6f,%.6f,%.6f,%.6e,%.6e,%.6e,%.6e,%.6e,%.6e,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
-                  "%d,%d,%.6e,%d,%d,%d,%d,%d,%d,%d,%d,%.5f,%.5f,%.5f,%.5f,%d,%.3f,%d,%.2f,%.2f,%d\n",
+                  "%d,%d,%.6e,%d,%d,%d,%d,%d,%d,%d,%d,%.5f,%.5f,%.5f,%.5f,%d,%.3f,%d,%.2f,%.2f,%d,0x%llx\n",
                   x.t, x.p.x(), x.p.y(), x.p.z(), x.yaw, x.e_p[0], x.e_p[1], x.e_p[2], x.e_o[0], x.e_o[1],
                   x.e_o[2], x.kz_ez, x.fhat[0], x.fhat[1], x.fhat[2], x.fhat[3], x.fhat[4], x.fhat[5],
                   x.qp_status, x.update_status, x.qp_cost, x.contact_planned[0], x.contact_planned[1],
                   x.contact_planned[2], x.contact_planned[3], x.contact_true[0], x.contact_true[1],
                   x.contact_true[2], x.contact_true[3], x.v.x(), x.v.y(), x.v.z(), x.omega_z, x.walk,
-                  x.vx_cmd, x.compensation, x.payload, x.push_fz, x.fallen);
+                  x.vx_cmd, x.compensation, x.payload, x.push_fz, x.fallen, x.qp_active);
     o << line;
   }
 }
@@ -331,6 +332,7 @@ int run(int argc, char** argv) {
     x.qp_status = o.status.qp_status;
     x.update_status = r;
     x.qp_cost = o.status.qp_cost;
+    x.qp_active = static_cast<unsigned long long>(o.status.active_set[0]);
     for (int i = 0; i < 4; ++i) {
       x.contact_planned[i] = o.status.contact[i];
       x.contact_true[i] = tr.foot_contact[i] ? 1 : 0;

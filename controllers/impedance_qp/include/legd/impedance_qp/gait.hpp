@@ -6,12 +6,16 @@
 // `shift_fraction` of the slot) in which the centre of mass moves, along a quintic (zero
 // velocity and acceleration at both ends), to the point of the triangle of the three feet
 // that stay down, inset by `shift_margin`, closest to the centroid of the four feet (the
-// least travel that leaves the margin); then that leg swings while the COM holds still. The planner reports the margin (distance from the COM target to the nearest
+// least travel that leaves the margin); then that leg swings while the COM moves on, inside
+// the same inset triangle, toward the next slot's target (swing_com_motion; off: it holds
+// still), so the next shift is shorter. The planner reports the margin (distance from the COM target to the nearest
 // edge of the support polygon) and refuses to lift a leg whose triangle would leave less
 // than `min_margin`: it then holds the stance (plugin status) instead.
 //
 // Footholds: at lift-off, leg i aims for c + v_W L + R(yaw + yaw_rate L) r_i, with c the
-// centroid of the four feet, r_i the nominal foot position in the heading frame, and the
+// reference centroid (the feet's centroid at the walk start plus the integral of the
+// commanded velocity, kept near the measured centroid; reference_centroid off: the
+// measured centroid), r_i the nominal foot position in the heading frame, and the
 // look-ahead L = 5/8 period, for which the feet (and so the torso) advance by exactly the
 // commanded velocity per cycle (docs/controller.md). The heading yaw integrates the
 // commanded yaw rate. Swing feet follow a quintic in the horizontal plane and in height
@@ -28,11 +32,21 @@
 namespace legd::impedance_qp {
 
 struct GaitSettings {
-  double period = 2.4;          ///< [s] one cycle (four swings)
+  double period = 2.8;          ///< [s] one cycle (four swings)
   double shift_fraction = 0.5;  ///< of a slot, spent shifting the COM before the swing
   double step_height = 0.08;    ///< [m] swing apex above the straight line lift-off -> touch-down
   double min_margin = 0.03;     ///< [m] COM to support-triangle edge before a leg may lift
   double shift_margin = 0.04;   ///< [m] margin the COM shift aims for (>= min_margin)
+  /// During a swing, move the COM (inside the support triangle) toward the next slot's
+  /// target, so the four-feet shift is shorter (lower COM acceleration).
+  bool swing_com_motion = true;
+  /// Footholds about the reference centroid (integral of the commanded velocity since the
+  /// walk started) instead of the measured one: the gait advances at the commanded speed
+  /// from the first cycle.
+  bool reference_centroid = true;
+  /// Catching up with the reference may make a step (along v) at most this fraction
+  /// longer than the steady step v period.
+  double max_catch_up = 0.25;
   double max_speed = 0.15;      ///< [m/s] commanded |(v_x, v_y)| is clamped to this
   double max_yaw_rate = 0.5;    ///< [rad/s]
   double torso_height = 0.47;   ///< [m] base origin above the mean stance-foot height
@@ -97,6 +111,11 @@ class CrawlGait {
   double slot_duration() const noexcept { return s_.period / 4.0; }
   void start_slot(double t, const GaitCommand& cmd) noexcept;
   Vec3 centroid(StanceMask m) const noexcept;
+  static Vec3 centroid_of(const std::array<Vec3, kFeet>& feet) noexcept;
+  /// The point of the triangle of all feet but `leg`, inset by shift_margin, closest to p.
+  Vec3 inset_target(const std::array<Vec3, kFeet>& feet, int leg, const Vec3& p) const noexcept;
+  /// COM xy (position, velocity, acceleration) of the current quintic at time t.
+  void evaluate_com(double t, GaitTargets& o) const noexcept;
 
   GaitSettings s_;
   std::array<Vec3, kFeet> feet_{};  // footholds of the stance feet (world)
@@ -106,6 +125,7 @@ class CrawlGait {
   double slot_start_ = 0.0;
   double last_t_ = 0.0;
   double yaw_ = 0.0;
+  Vec3 c_ref_ = Vec3::Zero();       // reference centroid (xy), integrates the command
   Vec3 com_from_ = Vec3::Zero(), com_to_ = Vec3::Zero();
   double shift_start_ = 0.0, shift_duration_ = 0.0;
   SwingTrajectory swing_;
