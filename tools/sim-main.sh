@@ -1,19 +1,20 @@
 #!/usr/bin/env bash
-# The main job: the daemon drives the simulated robot over vcan.
+# The main job: the legd daemon drives the simulated robot over vcan.
 #
-# The daemon itself (issue 6) is not built yet. Until it is, this runs what exists, and
-# says so: the MuJoCo robot standing under a joint-impedance hold (legd-sim-demo), then
-# the simulated robot on four vcan buses served by a host client, recorded and replayed
-# (test_sim_can_vcan, inside user-mode Linux where the kernel has no CAN).
+#   tools/sim-main.sh BUILD_DIR [WALK_METRES] [VX]
+#
+# Inside tools/vcan-run (natively in a private network namespace where the kernel has
+# vcan, else inside user-mode Linux): legd-sim (MuJoCo, series-elastic drives, our CAN
+# protocol) on vcan0-3, the legd daemon with impedance_qp and the estimator, lcm-logger,
+# and legd-ctl as the operator: the robot stands up from lying, walks about a metre and
+# sits down (tools/sim-mission.sh). Prints the run's FIGURE lines; leaves the LCM log,
+# CSVs and a PNG in BUILD_DIR/run-<time>/. Inside user-mode Linux the daemon is paced by
+# the robot (--lockstep): a few minutes for the whole mission.
 set -euo pipefail
-build_dir=$1
-shift || true
-
-echo "legd main job: the legd daemon is not built yet (issue 6)."
-echo "Running what exists instead:"
-echo
-echo "== 1/2 the simulated robot standing for 10 s (MuJoCo, series-elastic drives) =="
-"$build_dir/tools/sim/legd-sim-demo" --seconds 10
-echo
-echo "== 2/2 the simulated robot on vcan0-3, synced by a host client; record and replay =="
-ctest --test-dir "$build_dir" --output-on-failure -R '^test_sim_can_vcan$'
+build_dir=$(cd "$1" && pwd)
+walk_m=${2:-1.0}
+vx=${3:-0.1}
+root=$(cd "$(dirname "$0")/.." && pwd)
+out=$build_dir/run-$(date +%Y%m%d-%H%M%S)
+echo "legd main job: daemon + simulated robot over vcan; outputs in $out"
+"$root/tools/vcan-run" -n 4 --timeout 1800 -- "$root/tools/sim-mission.sh" "$build_dir" "$out" "$walk_m" "$vx"

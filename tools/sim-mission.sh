@@ -79,9 +79,25 @@ walk() {
   done
   echo "FIGURE mission.walk_distance_estimate $(awk -v a="$x" -v b="$x0" 'BEGIN { printf "%.3f", a - b }') m"
 }
+tune=$build/tools/lcm/legd-tune
+refusals() {  # LEGD_MISSION_CHECKS=1: bad requests are refused with their reason, loop undisturbed
+  [ "${LEGD_MISSION_CHECKS:-0}" = 1 ] || return 0
+  local res
+  res=$("$tune" --timeout 10 set controller/no_such_gain 1 2>&1); local rc=$?
+  echo "$res" >>"$out/ctl.out"
+  [ $rc -eq 1 ] && grep -q "unknown parameter" <<<"$res" || { log "unknown parameter not refused (exit $rc): $res"; return 1; }
+  res=$("$tune" --timeout 10 set controller/torso.kp_z 1e9 2>&1); rc=$?
+  [ $rc -eq 1 ] && grep -q "out of range" <<<"$res" || { log "out-of-range value not refused (exit $rc): $res"; return 1; }
+  res=$("$tune" --timeout 10 set daemon/height_offset 0.005 2>&1); rc=$?
+  [ $rc -eq 0 ] || { log "a valid set was refused (exit $rc): $res"; return 1; }
+  step still-control --wait-mode control --timeout 10 walk --duration 0.1 --vx 0 || return 1
+  log "bad parameter requests refused with their reasons; the robot stayed in CONTROL"
+  echo "FIGURE mission.refusals_checked 1 bool"
+}
 sleep 1
 step damp --wait-mode damping --timeout 10 damp &&
   step stand --wait-mode control --timeout 60 stand &&
+  refusals &&
   { sleep 2; walk; } &&
   { sleep 2; step sit --wait-mode damping --timeout 60 sit; } || status=1
 sleep 1

@@ -333,22 +333,26 @@ void DaemonCore::apply_param(const IntakeRequest& r, std::uint64_t tick) noexcep
   if (!acks_.try_push(a)) ++totals_.acks_dropped;
 }
 
-void DaemonCore::apply_requests(std::uint64_t tick) noexcept {
-  IntakeRequest r;
-  while (intake_.try_pop(r)) {
-    if (r.kind == IntakeKind::kMode) {
-      const Refusal why = safety_.request_raw(r.mode, r.request_id);
-      // MODE_CONTROL carries the walking velocity, also when already in CONTROL.
-      if (r.mode == static_cast<std::uint8_t>(Request::kControl) &&
-          (why == Refusal::kNone || why == Refusal::kAlreadyInState)) {
-        hold_.set({r.vx, r.vy, r.yaw_rate}, tick);
-      } else if (why == Refusal::kNone) {
-        hold_.clear();  // any other accepted transition forgets the velocity
-      }
-    } else {
-      apply_param(r, tick);
+void DaemonCore::apply_request(const IntakeRequest& r, std::uint64_t tick) noexcept {
+  if (r.kind == IntakeKind::kMode) {
+    const Refusal why = safety_.request_raw(r.mode, r.request_id);
+    // MODE_CONTROL carries the walking velocity, also when already in CONTROL.
+    if (r.mode == static_cast<std::uint8_t>(Request::kControl) &&
+        (why == Refusal::kNone || why == Refusal::kAlreadyInState)) {
+      hold_.set({r.vx, r.vy, r.yaw_rate}, tick);
+    } else if (why == Refusal::kNone) {
+      hold_.clear();  // any other accepted transition forgets the velocity
     }
+  } else {
+    apply_param(r, tick);
   }
+}
+
+void DaemonCore::apply_requests(std::uint64_t tick) noexcept {
+  for (const IntakeRequest& r : scripted_) apply_request(r, tick);
+  scripted_ = {};
+  IntakeRequest r;
+  while (intake_.try_pop(r)) apply_request(r, tick);
 }
 
 void DaemonCore::choose_commands() noexcept {

@@ -38,6 +38,7 @@
 #include "legd/controller/loader.hpp"
 #include "legd/daemon/app/daemon.hpp"
 #include "legd/daemon/app/lcm_bridge.hpp"
+#include "legd/daemon/app/request_script.hpp"
 #include "legd/daemon/histogram.hpp"
 #include "legd/daemon/loop_clock.hpp"
 #include "legd/daemon/rt_setup.hpp"
@@ -60,6 +61,8 @@ struct Options {
   bool development_run = false;
   bool journal = false;
   double lockstep_ms = 0.0;
+  std::string requests;
+  std::uint64_t ticks = 0;
 };
 
 struct RunStats {
@@ -90,6 +93,9 @@ int main(int argc, char** argv) {
   app.add_flag("--development-run", o.development_run,
                "arm the drives even if the real-time set-up fails (as loop.development_run)");
   app.add_flag("--journal", o.journal, "log for systemd's journal (no timestamps)");
+  app.add_option("--ticks", o.ticks, "stop after this many ticks (0: no limit)");
+  app.add_option("--requests", o.requests, "scripted operator requests by tick (docs/daemon.md)")
+      ->check(CLI::ExistingFile);
   app.add_option("--lockstep", o.lockstep_ms,
                  "pace by the (simulated) robot: wait up to MS ms for every reply, no clock")
       ->check(CLI::PositiveNumber);
@@ -139,6 +145,11 @@ int main(int argc, char** argv) {
               cfg.controller.plugin.string());
 
     daemon::DaemonCore core(cfg, robot, model, std::move(ctrl));
+    daemon::RequestScript script;
+    if (!o.requests.empty()) {
+      script = daemon::RequestScript::load(o.requests);
+      log->info("{} scripted requests from {}", script.size(), o.requests);
+    }
     daemon::LcmBridge bridge(core, cfg);
 
     std::signal(SIGINT, on_signal);
@@ -192,6 +203,7 @@ int main(int argc, char** argv) {
           const timespec ts{static_cast<time_t>(left / 1'000'000'000), static_cast<long>(left % 1'000'000'000)};
           (void)::ppoll(fds.data(), fds.size(), &ts, nullptr);
         }
+        core.set_scripted(script.requests_at(t.tick));
         core.end_tick(t, lockstep ? 0 : loop.consecutive_overruns());
         if (!lockstep && loop.finish_tick()) ++stats.overruns;
         stats.latency.record(t.latency_ns);
@@ -202,6 +214,7 @@ int main(int argc, char** argv) {
           (void)core.timing().try_push(loop.take_window());
           next_window = t.tick + rate;
         }
+        if (o.ticks != 0 && t.tick + 1 >= o.ticks) g_stop.store(true);
         if (!stopping && g_stop.load(std::memory_order_relaxed)) {
           stopping = true;
           core.request_damping();  // refused in IDLE and ESTOP, which is what we want

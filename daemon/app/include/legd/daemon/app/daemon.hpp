@@ -23,6 +23,8 @@
 #include <cstdint>
 #include <memory>
 #include <span>
+#include <string>
+#include <vector>
 
 #include "legd/controller/loader.hpp"
 #include "legd/daemon/app/records.hpp"
@@ -98,6 +100,9 @@ class DaemonCore {
   /// The rest of the tick. `consecutive_overruns`: the loop's run of overruns so far
   /// (PeriodicLoop::consecutive_overruns), for the K-in-a-row fault.
   void end_tick(const LoopTick& t, std::uint32_t consecutive_overruns = 0) noexcept;
+  /// Requests for the coming end_tick besides the LCM ones (applied first, in order):
+  /// a scripted run (legd --requests). The span must stay valid until end_tick returns.
+  void set_scripted(std::span<const IntakeRequest> requests) noexcept { scripted_ = requests; }
   /// Asks for DAMPING (as an operator request would), e.g. when the daemon stops.
   void request_damping() noexcept { safety_.request(Request::kDamping, -1); }
 
@@ -127,6 +132,7 @@ class DaemonCore {
 
  private:
   void apply_requests(std::uint64_t tick) noexcept;
+  void apply_request(const IntakeRequest& r, std::uint64_t tick) noexcept;
   void apply_param(const IntakeRequest& r, std::uint64_t tick) noexcept;
   void read_inputs(std::uint64_t tick) noexcept;
   void run_estimator(std::uint64_t tick) noexcept;
@@ -155,6 +161,7 @@ class DaemonCore {
   double height_offset_ = 0.0;
 
   IntakeRing intake_;
+  std::span<const IntakeRequest> scripted_;
   TelemetryRing telemetry_;
   AckRing acks_;
   TimingRing timing_;
