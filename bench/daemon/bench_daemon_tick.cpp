@@ -10,7 +10,9 @@
 //      CLOCK_MONOTONIC (SCHED_FIFO etc. as far as setup_realtime can), simulated robot
 //      included in the tick: wake-up latency and period p50, p99, p99.9, overruns.
 //
-//   bench_daemon_tick [SECONDS]      (default 20: seconds of walking in part 1, and of part 2)
+//   bench_daemon_tick [SECONDS [PLUGIN_YAML]]
+//     SECONDS: of walking in part 1, and of part 2 (default 20); PLUGIN_YAML: the
+//     controller's configuration (default: controller.config of config/legd.yaml)
 // Prints `FIGURE daemon.tick.<phase>.<stat> <x> us` and `FIGURE daemon.loop.<stat> <x> us`.
 #include <algorithm>
 #include <chrono>
@@ -62,7 +64,7 @@ int main(int argc, char** argv) {
   using namespace legd;
   const config::Config cfg = config::load_config(LEGD_BENCH_SOURCE_DIR "/config/legd.yaml");
   const std::string plugin = LEGD_BENCH_IMPEDANCE_QP;
-  const std::string plugin_cfg = cfg.controller.config.string();
+  const std::string plugin_cfg = argc > 2 ? std::string(argv[2]) : cfg.controller.config.string();
   const auto ticks_of = [&](double s) { return static_cast<std::uint64_t>(s * cfg.loop.rate_hz); };
 
   // ---- 1. tick time ----

@@ -73,5 +73,14 @@ lcm:
     LEGD_COMMAND: {decimation: 1}           # 400 Hz
     LEGD_STATUS: {decimation: 40}           # 10 Hz
 
+daemon:
+  stand_posture: [0.0, 0.4, -0.8, 0.0, 0.4, -0.8, 0.0, -0.4, 0.8, 0.0, -0.4, 0.8]  # [rad]
+  stand_up_duration: 3.0           # [s]
+  sit_down_duration: 3.0           # [s]
+  max_reply_age_ticks: 2           # [ticks]
+  fault_status_bits: [over_temperature, over_current, supply_voltage, encoder_fault]
+  command_timeout: 0.25            # [s]
+  requests: {max_age_ms: 500, max_future_ms: 10, max_vx: 1.5, max_vy: 1.0, max_yaw_rate: 2.0}
+
 logging:
   level: info                      # trace, debug, info, warn, error, critical, off
