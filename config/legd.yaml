@@ -80,7 +80,11 @@ controller:
 gains:
   # Joint PD gains of the daemon's own states, per joint kind (the joint name's suffix).
   stand_up:
-    kp: {HAA: 80.0, HFE: 80.0, KFE: 80.0}   # [Nm/rad]
+    # Stiff enough that STAND_UP ends at stand_posture under the robot's weight: at 80 the
+    # legs sagged 0.2 rad (HFE 0.31, KFE -1.0, HAA +-0.08 splayed) and the feet slid out to
+    # x +-0.55, y +-0.28 from the base, 9 cm beyond impedance_qp's nominal footholds
+    # (foot_offset [0.46, 0.246]); the crawl started from that stance falls (test_daemon_sim).
+    kp: {HAA: 300.0, HFE: 300.0, KFE: 300.0}   # [Nm/rad]
     kd: {HAA: 2.0, HFE: 2.0, KFE: 2.0}      # [Nm s/rad]
   damping:
     kd: {HAA: 1.0, HFE: 1.0, KFE: 1.0}      # [Nm s/rad] (damping has no stiffness)

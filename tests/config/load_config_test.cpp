@@ -152,7 +152,7 @@ TEST_F(LoadConfig, DefaultConfigurationLoadsWithTheExpectedValues) {
   EXPECT_TRUE(fs::exists(c.controller.config));
 
   for (std::size_t i = 0; i < 12; ++i) {
-    EXPECT_DOUBLE_EQ(c.gains.stand_up.kp[i], 80.0);
+    EXPECT_DOUBLE_EQ(c.gains.stand_up.kp[i], 300.0);
     EXPECT_DOUBLE_EQ(c.gains.stand_up.kd[i], 2.0);
     EXPECT_DOUBLE_EQ(c.gains.damping.kp[i], 0.0);
     EXPECT_DOUBLE_EQ(c.gains.damping.kd[i], 1.0);
@@ -329,8 +329,8 @@ TEST_F(LoadConfig, UnknownKeyInAJointEntry) {
 }
 
 TEST_F(LoadConfig, UnknownJointKindInGains) {
-  const int line = replace("kp: {HAA: 80.0, HFE: 80.0, KFE: 80.0}",
-                           "kp: {HAA: 80.0, HFE: 80.0, KFE: 80.0, KNEE: 1.0}");
+  const int line = replace("kp: {HAA: 300.0, HFE: 300.0, KFE: 300.0}",
+                           "kp: {HAA: 300.0, HFE: 300.0, KFE: 300.0, KNEE: 1.0}");
   const std::string msg = error();
   EXPECT_THAT(msg, HasSubstr(at(line)));
   EXPECT_THAT(msg, HasSubstr("gains.stand_up.kp.KNEE: unknown key 'KNEE'"));

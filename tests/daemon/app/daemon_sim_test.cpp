@@ -77,6 +77,13 @@ TEST(DaemonSim, StandsUpWalksAndSitsDownWithTheEstimatorInTheLoop) {
   testing::DaemonSim d(cfg(), kImpedanceQp, impedance_config());
   const double lying_z = d.robot().truth().p_WB.z();
   stand_up(d);
+  // STAND_UP ends at its posture (not sagged under the weight, the feet slid out): the
+  // crawl starts from about its nominal stance.
+  double sag = 0.0;
+  for (std::size_t j = 0; j < 12; ++j)
+    sag = std::max(sag, std::abs(d.robot().truth().q[j] - cfg().daemon.stand_posture[j]));
+  std::printf("FIGURE daemon_sim.stand_up.max_joint_error %.3f rad\n", sag);
+  EXPECT_LT(sag, 0.1) << "STAND_UP's posture at CONTROL";
   // Stand 2 s.
   for (int k = 0; k < ticks_of(2.0); ++k) {
     d.tick();
