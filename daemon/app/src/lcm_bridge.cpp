@@ -184,11 +184,20 @@ void LcmBridge::drain_once() {
       m.events_dropped_seen = r.events_dropped;
     }
   }
+  // Every event also goes to the log (the journal under systemd): LCM is best effort.
+  auto log_event = [](const legd_msgs::event_t& ev) {
+    const auto level = ev.severity >= legd_msgs::event_t::SEVERITY_ERROR     ? spdlog::level::err
+                       : ev.severity == legd_msgs::event_t::SEVERITY_WARNING ? spdlog::level::warn
+                                                                              : spdlog::level::info;
+    legd::logger("event")->log(level, "{} {}: {}", ev.code, ev.source, ev.text);
+  };
   EventRecord e;
   while (core_.events().try_pop(e)) {
     const double ticks_ago = static_cast<double>(m.last_tick) - static_cast<double>(e.tick);
     const auto utime = m.last_utime - static_cast<std::int64_t>(ticks_ago * m.period_us);
-    publish(ch::kEvent, to_event(e, utime, m.event_sequence++));
+    const legd_msgs::event_t ev = to_event(e, utime, m.event_sequence++);
+    publish(ch::kEvent, ev);
+    log_event(ev);
     ++counters_.events_published;
   }
   {
@@ -200,6 +209,7 @@ void LcmBridge::drain_once() {
     for (auto& ev : pending) {
       ev.sequence = m.event_sequence++;
       publish(ch::kEvent, ev);
+      log_event(ev);
       ++counters_.events_published;
     }
   }
@@ -260,6 +270,7 @@ void LcmBridge::drain_once() {
       ev.text = "parameter " + ack.name + " = " + std::to_string(a.value) + " (request " +
                 std::to_string(a.request_id) + ")";
       publish(ch::kEvent, ev);
+      log_event(ev);
       ++counters_.events_published;
     }
   }

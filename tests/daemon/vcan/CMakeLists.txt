@@ -19,3 +19,11 @@ add_test(NAME test_daemon_replay_vcan
          COMMAND ${vcan_run} -n 4 --timeout 900 --
                  ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(test_daemon_replay_vcan PROPERTIES LABELS "vcan;daemon" TIMEOUT 1000)
+
+# Faults over vcan: a silent drive damps within 10 ms; a NaN plugin output never reaches the bus.
+if(TARGET test_plugin_hold_fault)
+  add_test(NAME test_daemon_faults_vcan
+           COMMAND ${vcan_run} -n 4 --timeout 900 --
+                   ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(test_daemon_faults_vcan PROPERTIES LABELS "vcan;daemon" TIMEOUT 1000)
+endif()

@@ -4,6 +4,10 @@
 //
 //   legd-sim [--config config/legd.yaml] [--iface can0=vcan0]... [--iface-prefix vcan]
 //            [--seed N] [--start lying|standing] [--free-run] [--ticks N]
+//            [--silent JOINT@TICK]...
+//
+// --silent J@T: drive J (joint index, joint order) answers no SYNC of tick T or later
+// (its commands are still received): a drive gone silent, for the daemon's fault tests.
 //
 // Lock step by default: one physics tick per new SYNC tick. --free-run steps the physics
 // on its own clock at loop.rate_hz instead and answers SYNCs with the latest sample.
@@ -20,6 +24,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "legd/config/config.hpp"
@@ -45,13 +50,14 @@ struct Options {
   bool lying = false;
   bool free_run = false;
   unsigned long long ticks = 0;  // 0: until a signal
+  std::vector<std::pair<unsigned long long, unsigned long long>> silent;  // joint, from tick
 };
 
 [[noreturn]] void usage(const std::string& why) {
   std::fprintf(stderr,
                "legd-sim: %s\nusage: legd-sim [--config FILE] [--iface BUS=IFACE]... "
                "[--iface-prefix PREFIX] [--seed N] [--start lying|standing] [--free-run] "
-               "[--ticks N]\n",
+               "[--ticks N] [--silent JOINT@TICK]...\n",
                why.c_str());
   std::exit(2);
 }
@@ -79,6 +85,11 @@ Options parse(int argc, char** argv) {
     } else if (arg == "--iface-prefix") o.prefix = value;
     else if (arg == "--seed") o.seed = whole(value.c_str());
     else if (arg == "--ticks") o.ticks = whole(value.c_str());
+    else if (arg == "--silent") {
+      const auto at = value.find('@');
+      if (at == std::string::npos) usage("--silent takes JOINT@TICK, e.g. 5@2000");
+      o.silent.emplace_back(whole(value.substr(0, at).c_str()), whole(value.substr(at + 1).c_str()));
+    }
     else if (arg == "--start") {
       if (value == "lying") o.lying = true;
       else if (value == "standing") o.lying = false;
@@ -125,6 +136,12 @@ int run(const Options& o) {
   sim_options.max_ticks = o.ticks;
   legd::sim_can::SimCanRobot sim(config, robot, buses, sim_options);
   sim.set_lock_step(!o.free_run);
+  for (const auto& [joint, from] : o.silent) {
+    if (joint >= config.num_joints()) usage("--silent: joint " + std::to_string(joint) + " does not exist");
+    legd::sim_can::NodeFaults faults;
+    faults.silent_from_tick = static_cast<std::uint32_t>(from);
+    sim.set_drive_faults(joint, faults);
+  }
 
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
