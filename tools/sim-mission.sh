@@ -7,8 +7,8 @@
 #
 #   tools/sim-mission.sh BUILD_DIR OUT_DIR [WALK_METRES] [VX]
 #
-# It walks in 5 s commands until the daemon's own base estimate has moved WALK_METRES
-# (default 1.0). Inside user-mode Linux (no real-time loop possible: system calls cost
+# It walks with one continuous command until the daemon's own base estimate has moved
+# WALK_METRES (default 1.0). Inside user-mode Linux (no real-time loop possible: system calls cost
 # ~50 us, wake-ups are milliseconds late) the daemon runs with --lockstep: paced by the
 # simulated robot's replies instead of the clock; natively it runs its real-time loop.
 # Exit status 0 when every step reached its mode and the daemon never faulted.
@@ -25,7 +25,9 @@ ctl=$build/tools/lcm/legd-ctl
 spy=$build/tools/lcm/legd-spy
 pace=()
 if grep -q 'UML' /proc/cpuinfo 2>/dev/null; then
-  pace=(--lockstep 200)
+  # A reply later than this is missing for the tick (three in a row: DAMPING, as on the
+  # robot). Generous: a loaded machine running two user-mode Linux guests missed 200 ms.
+  pace=(--lockstep 2000)
   log "inside user-mode Linux: the daemon is paced by the simulated robot (--lockstep)"
 fi
 plot=$build/tools/lcm/legd-plot
@@ -60,23 +62,36 @@ step() {  # step NAME CTL-ARGS...
     log "$name failed"; tail -n 20 "$out/ctl.out" >&2; status=1; return 1
   fi
 }
-base_x() {  # the daemon's estimate of the base x [m], from one robot_state_t
+state_field() {  # FIELD: its line from one robot_state_t, as legd-spy prints it
+  # (awk reads to the end: an early-exiting grep would kill legd-spy with SIGPIPE, which
+  # pipefail reports as a failure)
   "$spy" --channel LEGD_STATE --print LEGD_STATE --once --duration 5 2>/dev/null |
-    grep -m1 'base_position' | sed 's/.*\[\([^] ]*\).*/\1/'
+    awk -v f="$1:" '$1 == f && !done { print; done = 1 }'
 }
-walk() {
-  local x0 x chunks=0
+base_x() {  # the daemon's estimate of the base x [m]
+  state_field base_position | sed 's/.*\[\([^] ]*\).*/\1/'
+}
+in_control() {  # the daemon still in CONTROL (daemon_mode 3)
+  [[ $(state_field daemon_mode) == *"(CONTROL)"* ]]
+}
+walk() {  # one continuous walk command until the estimate moved walk_m (stop-and-go
+  # would ask the gait to stop mid-stride, which is not what this mission is about)
+  local x0 x polls=0 ctl_pid
   x0=$(base_x)
   [ -n "$x0" ] || { log "no robot_state_t on LEGD_STATE"; return 1; }
   log "walking from x = $x0 m until $walk_m m further"
+  "$ctl" walk --duration 3600 --vx "$vx" >>"$out/ctl.out" 2>&1 &
+  ctl_pid=$!
   while :; do
-    step walk walk --duration 5 --vx "$vx" || return 1
+    sleep 2
+    in_control || { log "the daemon left CONTROL while walking:"; grep -a 'fault' "$out/legd.err" >&2; kill -INT "$ctl_pid"; wait "$ctl_pid"; return 1; }
     x=$(base_x)
-    chunks=$((chunks + 1))
+    polls=$((polls + 1))
     log "x = $x m"
     awk -v a="$x" -v b="$x0" -v d="$walk_m" 'BEGIN { exit !(a - b >= d) }' && break
-    [ "$chunks" -lt 60 ] || { log "did not walk $walk_m m in 60 commands"; return 1; }
+    [ "$polls" -lt 300 ] || { log "did not walk $walk_m m in 300 polls"; kill -INT "$ctl_pid"; wait "$ctl_pid"; return 1; }
   done
+  kill -INT "$ctl_pid"; wait "$ctl_pid"  # legd-ctl sends zero velocity on Ctrl-C
   echo "FIGURE mission.walk_distance_estimate $(awk -v a="$x" -v b="$x0" 'BEGIN { printf "%.3f", a - b }') m"
 }
 tune=$build/tools/lcm/legd-tune
