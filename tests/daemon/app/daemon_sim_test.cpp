@@ -216,6 +216,29 @@ TEST_P(BrokenPlugin, NothingOfItIsSentAndTheRobotDamps) {
 
 INSTANTIATE_TEST_SUITE_P(Faults, BrokenPlugin, ::testing::Values(1, 2, 3));
 
+// Known failure (issue 4, open): walking, stopping mid-stride (the velocity command times
+// out) and walking on. Stopping at 1.0, 2.0, 3.3 or 4.5 s into the walk is fine; stopping
+// at 5.5 s and resuming at 6.5 s makes impedance_qp step a joint torque by more than the
+// 30 Nm per tick the validator allows at 8.75 s: DAMPING. Run it with
+// --gtest_also_run_disabled_tests (STOP_AT=<s> picks the stop).
+TEST(DaemonSim, DISABLED_StopAndGoMidStride) {
+  testing::DaemonSim d(cfg(), kImpedanceQp, impedance_config());
+  stand_up(d);
+  for (int k = 0; k < ticks_of(2.0); ++k) d.tick();
+  d.drain();
+  const double stop_at = std::getenv("STOP_AT") != nullptr ? std::atof(std::getenv("STOP_AT")) : 5.5;
+  for (int k = 0; k < ticks_of(10.0); ++k) {
+    const double t = k * 0.0025;
+    if (k % 20 == 0 && (t < stop_at || t > stop_at + 1.0)) {
+      d.request(Request::kControl, 0.1, 0.0, 0.0, 100 + k);
+    }
+    d.tick();
+    for (const auto& e : d.drain()) std::printf("t %.3f: %s\n", t, daemon::describe(e).c_str());
+    if (d.core().safety().state() != State::kControl) break;
+  }
+  EXPECT_EQ(d.core().safety().state(), State::kControl);
+}
+
 TEST(DaemonSim, NotArmedKeepsTheDrivesOff) {
   testing::DaemonSim d(cfg(), kHoldFault, "");
   d.core().set_armed(false);
