@@ -127,21 +127,66 @@ Vec3 CrawlGait::inset_target(const std::array<Vec3, kFeet>& feet, int leg, const
 }
 
 void CrawlGait::evaluate_com(double t, GaitTargets& o) const noexcept {
-  // Quintic from com_from_ to com_to_ over [shift_start_, shift_start_ + shift_duration_],
-  // then hold (xy; z is set separately).
-  double sg = 1.0, dsg = 0.0, ddsg = 0.0;
-  if (shift_duration_ > 1e-6) {
-    quintic(std::clamp((t - shift_start_) / shift_duration_, 0.0, 1.0), sg, dsg, ddsg);
-  }
-  const Vec3 d = com_to_ - com_from_;
-  const double T = std::max(shift_duration_, 1e-6);
+  // Quintic over [shift_start_, shift_start_ + shift_duration_] from com_from_ with velocity
+  // com_v0_ and acceleration com_a0_ to com_to_ at rest (zero velocity and acceleration),
+  // then hold (xy; z is set separately). With p(tau) = p0 + v0 tau + a0 tau^2 / 2 + c3 tau^3
+  // + c4 tau^4 + c5 tau^5 and s = tau / T the end conditions give, for e1 = p1 - p0 - v0 T -
+  // a0 T^2 / 2, e2 = -(v0 + a0 T) T, e3 = -a0 T^2: c3 T^3 = 10 e1 - 4 e2 + e3 / 2,
+  // c4 T^4 = -15 e1 + 7 e2 - e3, c5 T^5 = 6 e1 - 3 e2 + e3 / 2 (from rest: the
+  // 10 s^3 - 15 s^4 + 6 s^5 of quintic()).
   const double z = o.com.z(), vz = o.com_vel.z(), az = o.com_acc.z();
-  o.com = com_from_ + sg * d;
-  o.com_vel = (dsg / T) * d;
-  o.com_acc = (ddsg / (T * T)) * d;
+  const double T = shift_duration_;
+  const double tau = t - shift_start_;
+  if (T <= 1e-6 || tau >= T) {
+    o.com = com_to_;
+    o.com_vel.setZero();
+    o.com_acc.setZero();
+  } else {
+    const double u = std::max(tau, 0.0), s = u / T;
+    const Vec3 e1 = com_to_ - com_from_ - com_v0_ * T - 0.5 * T * T * com_a0_;
+    const Vec3 e2 = -(com_v0_ + com_a0_ * T) * T;
+    const Vec3 e3 = -com_a0_ * T * T;
+    const Vec3 k3 = 10.0 * e1 - 4.0 * e2 + 0.5 * e3;   // c3 T^3
+    const Vec3 k4 = -15.0 * e1 + 7.0 * e2 - e3;        // c4 T^4
+    const Vec3 k5 = 6.0 * e1 - 3.0 * e2 + 0.5 * e3;    // c5 T^5
+    const double s2 = s * s, s3 = s2 * s;
+    o.com = com_from_ + com_v0_ * u + 0.5 * com_a0_ * u * u + s3 * (k3 + s * (k4 + s * k5));
+    o.com_vel = com_v0_ + com_a0_ * u + (s2 / T) * (3.0 * k3 + s * (4.0 * k4 + 5.0 * s * k5));
+    o.com_acc = com_a0_ + (s / (T * T)) * (6.0 * k3 + s * (12.0 * k4 + 20.0 * s * k5));
+  }
   o.com.z() = z;
   o.com_vel.z() = vz;
   o.com_acc.z() = az;
+}
+
+void CrawlGait::plan_com(double t, const Vec3& to, double duration) noexcept {
+  // Start where the COM target is at t, with its velocity and acceleration: every new
+  // segment joins the previous one continuously (C2), also when it is cut short.
+  GaitTargets now = out_;
+  evaluate_com(t, now);
+  com_from_ = Vec3(now.com.x(), now.com.y(), 0.0);
+  com_v0_ = Vec3(now.com_vel.x(), now.com_vel.y(), 0.0);
+  com_a0_ = Vec3(now.com_acc.x(), now.com_acc.y(), 0.0);
+  com_to_ = Vec3(to.x(), to.y(), 0.0);
+  shift_start_ = t;
+  shift_duration_ = duration;
+}
+
+Vec3 CrawlGait::nominal(int leg) const noexcept {
+  const double sx = (leg == 0 || leg == 1) ? 1.0 : -1.0;  // LF, RF front
+  const double sy = (leg == 0 || leg == 2) ? 1.0 : -1.0;  // LF, LH left
+  return Vec3(sx * s_.foot_offset[0], sy * s_.foot_offset[1], 0.0);
+}
+
+double CrawlGait::stance_deviation() const noexcept {
+  Vec3 c = centroid(kAllStance);
+  c.z() = 0.0;
+  double worst = 0.0;
+  for (int leg = 0; leg < kFeet; ++leg) {
+    const Vec3 d = feet_[static_cast<std::size_t>(leg)] - c - rotate_z(yaw_, nominal(leg));
+    worst = std::max(worst, std::hypot(d.x(), d.y()));
+  }
+  return worst;
 }
 
 void CrawlGait::reset(double t, const std::array<Vec3, kFeet>& feet, const Vec3& com, double yaw) noexcept {
@@ -149,10 +194,15 @@ void CrawlGait::reset(double t, const std::array<Vec3, kFeet>& feet, const Vec3&
   walking_ = false;
   hold_ = false;
   slot_ = 0;
+  stepped_ = 0;
+  square_up_ = 0;
+  start_deviation_ = 0.0;
   slot_start_ = t;
   last_t_ = t;
   yaw_ = yaw;
   com_from_ = Vec3(com.x(), com.y(), 0.0);
+  com_v0_.setZero();
+  com_a0_.setZero();
   com_to_ = centroid(kAllStance);
   com_to_.z() = 0.0;
   shift_start_ = t;
@@ -168,14 +218,24 @@ void CrawlGait::start_slot(double t, const GaitCommand& /*cmd*/) noexcept {
   slot_start_ = t;
   const int leg = s_.order[static_cast<std::size_t>(slot_)];
   const StanceMask tri = kAllStance & ~(1u << leg);
-  com_from_ = Vec3(out_.com.x(), out_.com.y(), 0.0);
   // Target: the point of the support triangle, inset by shift_margin, closest to the
   // centroid of the four feet (the least COM travel that leaves the margin).
-  com_to_ = inset_target(feet_, leg, centroid(kAllStance));
+  plan_com(t, inset_target(feet_, leg, centroid(kAllStance)), s_.shift_fraction * slot_duration());
   hold_ = support_margin(feet_, tri, com_to_) < s_.min_margin - 1e-9;
-  shift_start_ = t;
-  shift_duration_ = s_.shift_fraction * slot_duration();
   swing_planned_ = false;
+}
+
+void CrawlGait::enter_stand(double t, const std::array<Vec3, kFeet>& feet) noexcept {
+  // Four feet down on the measured stance; the COM target, at rest here (every COM quintic
+  // of a slot ends before the point where the gait may stop), moves to the centroid.
+  walking_ = false;
+  hold_ = false;
+  swing_planned_ = false;
+  // A stop while squaring up: the check at the resume decides again.
+  if (square_up_ > 0) stepped_ = 0;
+  square_up_ = 0;
+  feet_ = feet;
+  plan_com(t, centroid(kAllStance), s_.shift_fraction * slot_duration());
 }
 
 const GaitTargets& CrawlGait::update(double t, const GaitCommand& cmd_in,
@@ -190,28 +250,50 @@ const GaitTargets& CrawlGait::update(double t, const GaitCommand& cmd_in,
   }
   cmd.yaw_rate = std::clamp(cmd.yaw_rate, -s_.max_yaw_rate, s_.max_yaw_rate);
 
+  // Stop and go. A stop is looked at only where the plan in progress ends at rest: at a
+  // lift-off (the shift's quintic has just ended) and at a touch-down (the swing and its
+  // COM motion have just ended). So a stop never leaves a foot in the air; a leg that has
+  // not lifted yet stays down and swings first on the resume (the order goes on where it
+  // stopped). A resume starts the slot at once from the measured stance, the reference
+  // centroid at its measured centroid; its COM quintic starts from the stand's where that
+  // is (position, velocity, acceleration), so the targets stay continuous.
+  const double shift_time = s_.shift_fraction * slot_duration();
   if (walking_) {
     if (t - slot_start_ >= slot_duration()) {
       // Touch-down of this slot's leg; the next slot starts from the measured stance.
       slot_ = (slot_ + 1) % 4;
-      feet_ = feet;
       if (cmd.walk) {
+        feet_ = feet;
+        if (square_up_ > 0 && --square_up_ == 0) {
+          // Square: the walk at the command starts here, its reference at this centroid.
+          c_ref_ = centroid(kAllStance);
+          c_ref_.z() = 0.0;
+        }
         start_slot(t, cmd);
       } else {
-        walking_ = false;
-        com_from_ = Vec3(out_.com.x(), out_.com.y(), 0.0);
-        com_to_ = centroid(kAllStance);
-        com_to_.z() = 0.0;
-        shift_start_ = t;
-        shift_duration_ = s_.shift_fraction * slot_duration();
+        enter_stand(t, feet);
       }
+    } else if (!cmd.walk && !swing_planned_ && t - slot_start_ >= shift_time) {
+      enter_stand(t, feet);  // the slot's leg stays down (slot_ unchanged)
     }
   } else if (cmd.walk) {
     feet_ = feet;
     walking_ = true;
     c_ref_ = centroid(kAllStance);
     c_ref_.z() = 0.0;
+    // A stance this gait has stepped a whole walking cycle onto (a resume after a stop)
+    // is the walking pattern: walk on at once. Any other (after activation, or a stop
+    // within the first cycle) is checked against the nominal stance.
+    start_deviation_ = stepped_ >= 4 ? 0.0 : stance_deviation();
+    square_up_ = start_deviation_ > s_.square_up_threshold ? 4 : 0;
+    if (square_up_ > 0) stepped_ = 0;
     start_slot(t, cmd);
+  }
+  // Squaring up: the footholds, the reference and the heading ignore the command.
+  if (walking_ && square_up_ > 0) {
+    cmd.v_x = 0.0;
+    cmd.v_y = 0.0;
+    cmd.yaw_rate = 0.0;
   }
 
   if (walking_) {
@@ -251,7 +333,6 @@ const GaitTargets& CrawlGait::update(double t, const GaitCommand& cmd_in,
     return o;
   }
   const int leg = s_.order[static_cast<std::size_t>(slot_)];
-  const double shift_time = s_.shift_fraction * slot_duration();
   const double local = t - slot_start_;
   if (hold_ || local < shift_time) {
     o.phase = hold_ ? GaitPhase::kHold : GaitPhase::kShift;
@@ -262,9 +343,8 @@ const GaitTargets& CrawlGait::update(double t, const GaitCommand& cmd_in,
     // Lift-off: foothold c + v_W L + R(yaw + yaw_rate L) r_leg, L = 5/8 period.
     const double L = 0.625 * s_.period;
     const Vec3 v_W = rotate_z(yaw_, Vec3(cmd.v_x, cmd.v_y, 0.0));
-    const double sx = (leg == 0 || leg == 1) ? 1.0 : -1.0;  // LF, RF front
-    const double sy = (leg == 0 || leg == 2) ? 1.0 : -1.0;  // LF, LH left
-    const Vec3 r(sx * s_.foot_offset[0], sy * s_.foot_offset[1], 0.0);
+    const Vec3 r = nominal(leg);
+    if (square_up_ == 0) stepped_ = std::min(stepped_ + 1, 4);
     Vec3 c = centroid(kAllStance);
     c.z() = 0.0;
     Vec3 p1 = c + L * v_W + rotate_z(yaw_ + cmd.yaw_rate * L, r);
@@ -277,11 +357,16 @@ const GaitTargets& CrawlGait::update(double t, const GaitCommand& cmd_in,
     const double speed_W = v_W.norm();
     Vec3 lead = c_ref_ - c;
     const double max_lead = speed_W * slot_duration();
-    if (lead.norm() > max_lead) {
+    if (square_up_ > 0) {
+      // Square-up: every leg onto its nominal foot about the centroid the stance had when
+      // the walk started (c_ref, not integrated meanwhile). With all four there, that is
+      // their centroid again: the stance ends exactly nominal, the torso where it was.
+      p1 = c_ref_ + rotate_z(yaw_, r);
+    } else if (lead.norm() > max_lead) {
       lead *= max_lead / lead.norm();
       c_ref_ = c + lead;
     }
-    if (s_.reference_centroid && speed_W > 1e-9) {
+    if (s_.reference_centroid && speed_W > 1e-9 && square_up_ == 0) {
       const Vec3 u = v_W / speed_W;
       const Vec3& p0 = feet_[static_cast<std::size_t>(leg)];
       const double stride = (p1 - p0).head<2>().dot(u.head<2>());
@@ -296,7 +381,10 @@ const GaitTargets& CrawlGait::update(double t, const GaitCommand& cmd_in,
     swing_.height = s_.step_height;
     swing_.duration = slot_duration() - shift_time;
     swing_planned_ = true;
-    if (s_.swing_com_motion) {
+    // Square-up: the COM holds still while a leg swings (the four-feet shifts move it):
+    // from a splayed stance (feet 5 cm further out in x and 9 cm in y) the pre-shift toward
+    // the next triangle loaded the far legs' HAA to their torque bound in MuJoCo.
+    if (s_.swing_com_motion && square_up_ == 0) {
       // Pre-shift: while the leg swings, move the COM inside this slot's inset triangle to
       // the point closest to the next slot's COM target (computed with the planned
       // foothold), so the four-feet shift that follows only covers the rest. Both ends lie
@@ -305,11 +393,7 @@ const GaitTargets& CrawlGait::update(double t, const GaitCommand& cmd_in,
       next[static_cast<std::size_t>(leg)] = p1;
       const Vec3 next_target = inset_target(next, s_.order[static_cast<std::size_t>((slot_ + 1) % 4)],
                                             centroid_of(next));
-      const Vec3 here = Vec3(o.com.x(), o.com.y(), 0.0);
-      com_from_ = here;
-      com_to_ = inset_target(feet_, leg, next_target);
-      shift_start_ = t;
-      shift_duration_ = swing_.duration;
+      plan_com(t, inset_target(feet_, leg, next_target), swing_.duration);
     }
   }
   o.phase = GaitPhase::kSwing;

@@ -159,5 +159,82 @@ TEST_F(ClosedLoop, CrawlsForwardOnPinnedStanceFeet) {
   EXPECT_LT(c_.torso_error().tail<3>().norm(), 0.05);
 }
 
+// The default crawl from a splayed stance (hips abducted 0.15 rad, thighs 0.1 rad further
+// out: the feet ~4.5 cm further out in x and ~7 cm in y than at the stance posture, 7.6 cm
+// from the nominal stance, as after a soft stand-up), stance feet pinned where they land: the gait squares the stance up in the
+// first cycle (stepping in place onto the nominal feet), then walks two cycles at the
+// command. The QP stays optimal, the pinned feet never pull, the torso holds its height
+// and attitude, the stance ends nominal and the robot advances at the command.
+TEST_F(ClosedLoop, WalksFromASplayedStanceAfterSquaringUp) {
+  for (int leg = 0; leg < kFeet; ++leg) {
+    const double sy = leg % 2 == 0 ? 1.0 : -1.0, sx = leg < 2 ? 1.0 : -1.0;
+    q_[7 + 3 * leg] += sy * 0.15;      // HAA: foot outward
+    q_[7 + 3 * leg + 1] -= sx * 0.1;   // HFE: front feet forward, hind feet back
+  }
+  c_.set_state(q_, Vec18::Zero());
+  double z = 0.0;
+  for (int f = 0; f < kFeet; ++f) z += c_.p_foot(f).z() / kFeet;
+  q_[2] -= z;
+  c_.set_state(q_, Vec18::Zero());
+  for (int f = 0; f < kFeet; ++f) anchor_[static_cast<std::size_t>(f)] = c_.p_foot(f);
+  CrawlGait gait;  // the default gait of impedance_qp.yaml
+  const GaitSettings& gs = gait.settings();
+  std::array<Vec3, kFeet> feet;
+  for (int f = 0; f < kFeet; ++f) feet[static_cast<std::size_t>(f)] = c_.p_foot(f);
+  gait.reset(0.0, feet, c_.p_com(), 0.0);
+  target_.p_WB = c_.p_WB();
+  const GaitCommand cmd{true, 0.1, 0.0, 0.0, 0.0};
+  const int ticks = static_cast<int>(3.0 * gs.period / 0.0025);
+  StanceMask pinned = kAllStance;
+  double height_sq = 0.0, max_att = 0.0, deviation = 0.0, x_square = 0.0;
+  int n = 0, failures = 0;
+  bool squared = false;
+  for (int i = 1; i <= ticks; ++i) {
+    c_.set_state(q_, v_);
+    for (int f = 0; f < kFeet; ++f) feet[static_cast<std::size_t>(f)] = c_.p_foot(f);
+    const GaitTargets& g = gait.update(i * 0.0025, cmd, feet);
+    if (i == 1) deviation = gait.start_deviation();
+    if (!squared && gait.square_up_slots() == 0 && i > 1) {
+      squared = true;
+      x_square = c_.p_WB().x();
+      // The stance after the square-up: every foot near its nominal offset from the
+      // centroid (landing errors of the pinned model, ~2-3 cm, aside).
+      Vec3 c = (feet[0] + feet[1] + feet[2] + feet[3]) / 4.0;
+      for (int f = 0; f < kFeet; ++f) {
+        const double sx = f < 2 ? 1.0 : -1.0, sy = f % 2 == 0 ? 1.0 : -1.0;
+        const Vec3 d = feet[static_cast<std::size_t>(f)] - c - Vec3(sx * gs.foot_offset[0], sy * gs.foot_offset[1], 0.0);
+        EXPECT_LT(std::hypot(d.x(), d.y()), 0.035) << "foot " << f;
+      }
+    }
+    for (int f = 0; f < kFeet; ++f) {
+      const std::size_t j = static_cast<std::size_t>(f);
+      if (in_stance(g.stance, f) && !in_stance(pinned, f)) {
+        anchor_[j] = c_.p_foot(f);
+        ticks_since_touchdown_ = 0;
+      }
+    }
+    ++ticks_since_touchdown_;
+    pinned = g.stance;
+    target_ = make_targets(g, c_.p_com() - c_.p_WB());
+    tick(Vec3::Zero(), pinned);
+    failures += c_.qp_result().status == qp::Status::kOptimal ? 0 : 1;
+    height_sq += c_.torso_error()[2] * c_.torso_error()[2];
+    max_att = std::max(max_att, c_.torso_error().segment<3>(3).norm());
+    ++n;
+  }
+  const double walked = c_.p_WB().x() - x_square;
+  std::printf("splayed start: deviation %.3f m, height RMS %.4f m, attitude error max %.4f rad, least normal "
+              "force %.1f N, walked %.3f m in %.2f s after the square-up\n", deviation, std::sqrt(height_sq / n), max_att,
+              min_normal_force_, walked, 2.0 * gs.period);
+  EXPECT_GT(deviation, gs.square_up_threshold);
+  ASSERT_TRUE(squared);
+  EXPECT_EQ(failures, 0);
+  EXPECT_GT(min_normal_force_, 0.0) << "a pinned foot had to pull (outside touch-down impacts)";
+  EXPECT_LT(std::sqrt(height_sq / n), 0.015);
+  EXPECT_LT(max_att, 0.1);
+  EXPECT_GT(walked, 0.7 * 0.1 * 2.0 * gs.period) << "walks at the command after the square-up";
+  EXPECT_LT(std::abs(c_.p_WB().y()), 0.05);
+}
+
 }  // namespace
 }  // namespace legd::impedance_qp

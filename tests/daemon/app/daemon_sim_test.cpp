@@ -216,27 +216,81 @@ TEST_P(BrokenPlugin, NothingOfItIsSentAndTheRobotDamps) {
 
 INSTANTIATE_TEST_SUITE_P(Faults, BrokenPlugin, ::testing::Values(1, 2, 3));
 
-// Known failure (issue 4, open): walking, stopping mid-stride (the velocity command times
-// out) and walking on. Stopping at 1.0, 2.0, 3.3 or 4.5 s into the walk is fine; stopping
-// at 5.5 s and resuming at 6.5 s makes impedance_qp step a joint torque by more than the
-// 30 Nm per tick the validator allows at 8.75 s: DAMPING. Run it with
-// --gtest_also_run_disabled_tests (STOP_AT=<s> picks the stop).
-TEST(DaemonSim, DISABLED_StopAndGoMidStride) {
-  testing::DaemonSim d(cfg(), kImpedanceQp, impedance_config());
-  stand_up(d);
-  for (int k = 0; k < ticks_of(2.0); ++k) d.tick();
-  d.drain();
-  const double stop_at = std::getenv("STOP_AT") != nullptr ? std::atof(std::getenv("STOP_AT")) : 5.5;
-  for (int k = 0; k < ticks_of(10.0); ++k) {
-    const double t = k * 0.0025;
-    if (k % 20 == 0 && (t < stop_at || t > stop_at + 1.0)) {
-      d.request(Request::kControl, 0.1, 0.0, 0.0, 100 + k);
-    }
-    d.tick();
-    for (const auto& e : d.drain()) std::printf("t %.3f: %s\n", t, daemon::describe(e).c_str());
-    if (d.core().safety().state() != State::kControl) break;
+// Issue 4: walking, stopping mid-stride (the velocity command times out) and walking on.
+// The stop times sweep one crawl cycle (period 2.8 s, from its third cycle on: steady) plus
+// 5.5 s into the walk, where the old gait's resume stepped a joint torque by more than the
+// 30 Nm per tick the validator allows (DAMPING at 8.75 s; so did 2.8 and 4.2 s: a stop in
+// the shift before a hind leg's lift-off). The command is off for 1 s, then for 0.6 s.
+// Asserted: CONTROL throughout (no event), torque steps under the validator's limit, no
+// fall (base height near the stand's, no base contact), standing still at the resume (1 s
+// pause), and after it the robot walks on (forward by the simulator's truth). STOP_AT=<s> in the
+// environment runs only that stop.
+TEST(DaemonSim, StopAndGoMidStride) {
+  std::vector<double> stops;
+  if (const char* e = std::getenv("STOP_AT")) {
+    stops.push_back(std::atof(e));
+  } else {
+    for (int i = 0; i < 8; ++i) stops.push_back(2.8 + i * 0.35);
+    stops.push_back(5.5);
   }
-  EXPECT_EQ(d.core().safety().state(), State::kControl);
+  // (stop, pause) [s]; the command is off for the pause: 1 s (stands still, then walks on)
+  // and 0.6 s (walk false for 0.35 s: the walk resumes while the COM is on its way to the
+  // stand, or the stop never takes effect).
+  std::vector<std::pair<double, double>> runs;
+  for (const double pause : {1.0, 0.6})
+    for (const double stop : stops) runs.emplace_back(stop, pause);
+  const double after = 2.8;  // [s] walked after the resume
+  for (const auto& [stop_at, pause] : runs) {
+    SCOPED_TRACE(::testing::Message() << "stop at " << stop_at << " s, pause " << pause << " s");
+    testing::DaemonSim d(cfg(), kImpedanceQp, impedance_config());
+    stand_up(d);
+    for (int k = 0; k < ticks_of(0.5); ++k) d.tick();
+    d.drain();
+    const double stand_z = d.robot().truth().p_WB.z();
+    double max_step = 0.0, min_z = 1e9, max_z = -1e9, x_resume = 0.0, speed_at_resume = 0.0;
+    auto prev = d.core().last_record().cmd_tau;
+    bool resumed = false;
+    const int total = ticks_of(stop_at + pause + after);
+    for (int k = 0; k < total; ++k) {
+      const double t = k * 0.0025;
+      const bool on = t < stop_at || t > stop_at + pause;
+      if (k % 20 == 0 && on) {
+        ASSERT_TRUE(d.request(Request::kControl, 0.1, 0.0, 0.0, 100 + k));
+      }
+      if (!resumed && t > stop_at + pause) {
+        resumed = true;
+        x_resume = d.robot().truth().p_WB.x();
+        speed_at_resume = d.robot().truth().v_WB.head<2>().norm();
+      }
+      d.tick();
+      const auto ev = d.drain();
+      ASSERT_TRUE(ev.empty()) << "t " << t << " s: " << daemon::describe(ev.front());
+      ASSERT_EQ(d.core().safety().state(), State::kControl) << "t " << t << " s";
+      const auto& tau = d.core().last_record().cmd_tau;
+      if (t >= stop_at)  // from the stop on (the walk's start is the other test's)
+        for (std::size_t j = 0; j < 12; ++j) max_step = std::max(max_step, std::abs(tau[j] - prev[j]));
+      prev = tau;
+      min_z = std::min(min_z, d.robot().truth().p_WB.z());
+      max_z = std::max(max_z, d.robot().truth().p_WB.z());
+      ASSERT_FALSE(d.robot().truth().base_contact) << "t " << t << " s";
+    }
+    const double walked_on = d.robot().truth().p_WB.x() - x_resume;
+    std::printf("FIGURE daemon_sim.stop_and_go.%.2f_%.1f.max_torque_step %.3f Nm\n", stop_at, pause, max_step);
+    std::printf("FIGURE daemon_sim.stop_and_go.%.2f_%.1f.walked_on %.4f m\n", stop_at, pause, walked_on);
+    std::printf("FIGURE daemon_sim.stop_and_go.%.2f_%.1f.speed_at_resume %.4f m/s\n", stop_at, pause,
+                speed_at_resume);
+    std::printf("FIGURE daemon_sim.stop_and_go.%.2f_%.1f.height_range %.4f %.4f m\n", stop_at, pause,
+                min_z - stand_z, max_z - stand_z);
+    EXPECT_LT(max_step, 30.0) << "the validator's torque rate limit per tick";
+    EXPECT_GT(min_z, stand_z - 0.04) << "no fall";
+    EXPECT_LT(max_z, stand_z + 0.04);
+    if (pause >= 1.0) {
+      EXPECT_LT(speed_at_resume, 0.03) << "stood still before the resume";
+    }
+    EXPECT_GT(walked_on, 0.15) << "walks on: 2.8 s at 0.1 m/s from rest after the resume";
+    EXPECT_EQ(d.core().totals().validation_failures, 0u);
+    EXPECT_EQ(d.core().totals().plugin_failures, 0u);
+  }
 }
 
 TEST(DaemonSim, NotArmedKeepsTheDrivesOff) {

@@ -3,8 +3,8 @@
 //
 // A gait cycle of `period` seconds has four slots, one per leg in `order` (default LH, LF,
 // RH, RF). Each slot starts with a shift phase (all four feet on the ground, fraction
-// `shift_fraction` of the slot) in which the centre of mass moves, along a quintic (zero
-// velocity and acceleration at both ends), to the point of the triangle of the three feet
+// `shift_fraction` of the slot) in which the centre of mass moves, along a quintic (from
+// the COM target's state at that tick to rest; in steady walking rest to rest), to the point of the triangle of the three feet
 // that stay down, inset by `shift_margin`, closest to the centroid of the four feet (the
 // least travel that leaves the margin); then that leg swings while the COM moves on, inside
 // the same inset triangle, toward the next slot's target (swing_com_motion; off: it holds
@@ -21,6 +21,35 @@
 // commanded yaw rate. Swing feet follow a quintic in the horizontal plane and in height
 // plus an apex bump 64 s^3 (1 - s)^3 step_height, so position, velocity and acceleration are
 // continuous and velocity is zero at lift-off and touch-down.
+//
+// Stop and go (walk false, e.g. the daemon's velocity command timed out, then true again).
+// What a user of the robot expects: it comes to a four-feet stand within at most half a
+// slot, never with a foot in the air, and walks on from wherever it stands, without a jolt.
+// So the command is read only where the plan in progress ends at rest: at a lift-off (the
+// shift's COM quintic has ended) and at a touch-down (the swing and the COM motion during
+// it have ended). A stop request in a shift keeps that slot's leg down (it is not lifted
+// with a zero-velocity foothold: such a half step left a hind leg a look-ahead behind the
+// walking pattern, stretched, and the QP's torque and friction rows chattered one cycle
+// after the resume); a stop request in a swing lets the swing land on its foothold. Then
+// the COM target moves (quintic) to the centroid of the four measured feet. A resume
+// starts the next slot of the order at once, from the measured stance, the reference
+// centroid at its centroid, the held heading. Every COM quintic starts from the previous
+// one's position, velocity and acceleration (and ends at rest), so the COM target is
+// continuous (C2) across both, also for a resume while the COM is still on its way to the
+// stand. A short stop request that is over before the next lift-off or touch-down changes
+// nothing.
+//
+// Start from an odd stance (e.g. after a soft stand-up, feet several cm further out than
+// foot_offset). The crawl assumes the stance of steady walking: a leg that is far behind
+// when the torso starts to advance falls further behind until its turn, three slots later,
+// and a hind leg ends up stretched (in MuJoCo the QP's torque bounds then chatter, as in the
+// stop-and-go defect). So at a walk start from a stance this gait has not stepped a whole
+// walking cycle onto (after activation), the stance is compared with the nominal one:
+// further than square_up_threshold, the gait first steps in place for one cycle, each leg
+// onto its nominal foot about the centroid the stance had at the walk start (so the stance
+// ends exactly nominal about it), command velocity and yaw rate not applied and the COM
+// still while a leg swings (the shifts move it), then walks at the command from that
+// square stance. A resume after a stop continues the walking pattern and walks at once.
 //
 // The clock is the tick count: time = tick * tick_period. Real-time safe (update).
 
@@ -47,6 +76,11 @@ struct GaitSettings {
   /// Catching up with the reference may make a step (along v) at most this fraction
   /// longer than the steady step v period.
   double max_catch_up = 0.25;
+  /// [m] A walk that starts from a stance further than this from the nominal one (a foot's
+  /// offset from the centroid against its nominal foot), unless the stance is the walking
+  /// pattern this gait stepped (a resume), first steps in place for one cycle onto the
+  /// nominal stance (square-up), then walks.
+  double square_up_threshold = 0.03;
   double max_speed = 0.15;      ///< [m/s] commanded |(v_x, v_y)| is clamped to this
   double max_yaw_rate = 0.5;    ///< [rad/s]
   double torso_height = 0.47;   ///< [m] base origin above the mean stance-foot height
@@ -106,16 +140,29 @@ class CrawlGait {
   const std::array<Vec3, kFeet>& footholds() const noexcept { return feet_; }
   /// The current (or last) swing.
   const SwingTrajectory& swing() const noexcept { return swing_; }
+  /// [m] Deviation of the stance from the nominal one at the last walk start (0: a resume).
+  double start_deviation() const noexcept { return start_deviation_; }
+  /// Slots of stepping in place left (square-up; 0: walking at the command).
+  int square_up_slots() const noexcept { return square_up_; }
 
  private:
   double slot_duration() const noexcept { return s_.period / 4.0; }
   void start_slot(double t, const GaitCommand& cmd) noexcept;
+  /// Ends the walk: four feet down on `feet` (measured), the COM target to their centroid.
+  void enter_stand(double t, const std::array<Vec3, kFeet>& feet) noexcept;
   Vec3 centroid(StanceMask m) const noexcept;
   static Vec3 centroid_of(const std::array<Vec3, kFeet>& feet) noexcept;
   /// The point of the triangle of all feet but `leg`, inset by shift_margin, closest to p.
   Vec3 inset_target(const std::array<Vec3, kFeet>& feet, int leg, const Vec3& p) const noexcept;
   /// COM xy (position, velocity, acceleration) of the current quintic at time t.
   void evaluate_com(double t, GaitTargets& o) const noexcept;
+  /// A new COM quintic from the current one's state at t to `to` (xy) at rest.
+  void plan_com(double t, const Vec3& to, double duration) noexcept;
+  /// Nominal foot of `leg` in the heading frame [m].
+  Vec3 nominal(int leg) const noexcept;
+  /// Largest horizontal distance [m] of a foot's offset from the centroid of feet_ from
+  /// its nominal foot (heading yaw_).
+  double stance_deviation() const noexcept;
 
   GaitSettings s_;
   std::array<Vec3, kFeet> feet_{};  // footholds of the stance feet (world)
@@ -127,7 +174,11 @@ class CrawlGait {
   double yaw_ = 0.0;
   Vec3 c_ref_ = Vec3::Zero();       // reference centroid (xy), integrates the command
   Vec3 com_from_ = Vec3::Zero(), com_to_ = Vec3::Zero();
+  Vec3 com_v0_ = Vec3::Zero(), com_a0_ = Vec3::Zero();  // at com_from_ [m/s], [m/s^2]
   double shift_start_ = 0.0, shift_duration_ = 0.0;
+  int stepped_ = 0;                 // swings at the command since reset or a square-up (max 4)
+  int square_up_ = 0;               // slots of stepping in place left
+  double start_deviation_ = 0.0;
   SwingTrajectory swing_;
   bool swing_planned_ = false;
   GaitTargets out_;
