@@ -24,7 +24,13 @@ qp:
 compensation:
   enabled: false              # model-error compensation, eq. (29); a run-time parameter too
   time_constant: 0.05         # [s] low-pass of the estimate F_hat = K_d e
-  ramp: 0.5                   # [s] blend-in of the latched estimate
+  ramp: 0.5                   # [s] blend-in of the latched estimate (after the latch window)
+  # latch_window: [s] walking: F_hat is averaged over this window after switch-on and the
+  #   mean latched (eq. 29); default gait.period (one crawl cycle, as configured); 0: the
+  #   instantaneous F_hat of the switch-on tick; [0, 20]
+  latch_window_stand: 0.1     # [s] the same while standing (gait in its stand phase), [0, 20]
+  relatch: 0                  # re-latches after the first (0: latched once, eq. 29 as printed), [0, 10]
+  relatch_delay: 1.0          # [s] after a ramp, wait this long before a re-latch window, [0, 20]
 gait:
   period: 2.8                 # [s] one crawl cycle (four swings)
   shift_fraction: 0.5         # of each leg's slot spent moving the COM before the swing

@@ -137,11 +137,21 @@ PluginConfig load_config(const std::string& path) {
     s.qp.torque_limit.setConstant(limit);
     r.opt(n, "lambda_damping", "qp", s.lambda_damping, 0.0, 0.1, "");
   }
+  bool latch_window_set = false;  // default: one gait cycle (set after the gait section)
   if (const YAML::Node n = root["compensation"]) {
-    r.only(n, "compensation", {"enabled", "time_constant", "ramp"});
+    r.only(n, "compensation", {"enabled", "time_constant", "ramp", "latch_window", "latch_window_stand", "relatch",
+                               "relatch_delay"});
     r.opt_bool(n, "enabled", "compensation", s.compensation);
     r.opt(n, "time_constant", "compensation", s.estimate_time_constant, 0.0, 10.0, "s");
     r.opt(n, "ramp", "compensation", s.compensation_ramp, 0.0, 10.0, "s");
+    latch_window_set = static_cast<bool>(n["latch_window"]);
+    r.opt(n, "latch_window", "compensation", s.latch_window, 0.0, 20.0, "s");
+    r.opt(n, "latch_window_stand", "compensation", s.latch_window_stand, 0.0, 20.0, "s");
+    double relatch = s.relatch;
+    r.opt(n, "relatch", "compensation", relatch, 0.0, 10.0, "(count)");
+    if (relatch != std::floor(relatch)) r.fail(n["relatch"].Mark(), "compensation.relatch", "expected a whole number");
+    s.relatch = static_cast<int>(relatch);
+    r.opt(n, "relatch_delay", "compensation", s.relatch_delay, 0.0, 20.0, "s");
   }
   if (const YAML::Node n = root["gait"]) {
     r.only(n, "gait", {"period", "shift_fraction", "step_height", "min_margin", "shift_margin", "max_speed",
@@ -176,6 +186,7 @@ PluginConfig load_config(const std::string& path) {
       }
     }
   }
+  if (!latch_window_set) s.latch_window = g.period;  // compensation: one gait cycle
   return c;
 }
 

@@ -21,6 +21,7 @@ Targets make_targets(const GaitTargets& g, const Vec3& com_offset) noexcept {
   t.foot = g.foot;
   t.foot_vel = g.foot_vel;
   t.foot_acc = g.foot_acc;
+  t.walking = g.phase != GaitPhase::kStand;
   return t;
 }
 
@@ -82,6 +83,7 @@ void WholeBodyController::set_state(const Eigen::Matrix<double, 19, 1>& q, const
 
 bool WholeBodyController::compute_motion_torque(const Targets& t) noexcept {
   stance_ = t.stance;
+  walking_ = t.walking;
   int k = 0, ks = 0;
   for (int f = 0; f < kFeet; ++f) k += in_stance(stance_, f) ? 3 : 0;
   ks = s_.swing_null_space ? 3 * kFeet - k : 0;
@@ -116,7 +118,7 @@ bool WholeBodyController::compute_motion_torque(const Targets& t) noexcept {
   F_b_ = impedance_force<6>(pd_.task_inverse_inertia<6>(J_base_), Vec6(J_base_ * y - base_drift_),
                             e_b_, edot_b_, xdd, s_.torso_stiffness, s_.torso_damping,
                             s_.lambda_damping, Lambda_b_);
-  F_b_ -= ramp_ * F_latched_;  // eq. (29), sign for e = x - x_d (docs/controller.md)
+  F_b_ -= compensation_wrench();  // eq. (29), sign for e = x - x_d (docs/controller.md)
   Vec18 tau = J_base_.transpose() * F_b_;
 
   // Swing feet (eq. 18 with the 3 x 18 point Jacobian), summed as in eq. (25).
@@ -150,17 +152,57 @@ void WholeBodyController::update_estimate(double dt) noexcept {
   const Vec6 live = s_.torso_stiffness.cwiseProduct(e_b_);
   const double a = s_.estimate_time_constant > 0.0 ? std::min(1.0, dt / s_.estimate_time_constant) : 1.0;
   F_filtered_ += a * (live - F_filtered_);
-  if (s_.compensation && !was_compensating_) {
-    F_latched_ = F_filtered_;  // eq. (29): F_hat computed once when compensation switches on
-    ramp_ = 0.0;
-  }
-  if (s_.compensation) {
-    ramp_ = s_.compensation_ramp > 0.0 ? std::min(1.0, ramp_ + dt / s_.compensation_ramp) : 1.0;
-  } else {
+  if (!s_.compensation) {
     F_latched_.setZero();
+    F_from_.setZero();
     ramp_ = 0.0;
+    latch_phase_ = LatchPhase::kOff;
+    return;
   }
-  was_compensating_ = s_.compensation;
+  if (latch_phase_ == LatchPhase::kOff) {
+    // Switched on. eq. (29) holds F_hat constant from here; we take the mean of the estimate
+    // over a window (one gait cycle when walking) rather than one sample, which would carry
+    // the gait's own periodic torso error. Window 0: this tick's sample.
+    F_latched_.setZero();
+    F_from_.setZero();
+    ramp_ = 0.0;
+    relatches_left_ = std::max(s_.relatch, 0);
+    start_window();
+  } else if (latch_phase_ == LatchPhase::kSettling) {
+    phase_time_ += dt;
+    if (phase_time_ >= s_.relatch_delay) {
+      --relatches_left_;
+      start_window();
+    }
+  }
+  if (latch_phase_ == LatchPhase::kAveraging) {
+    // The whole estimate (compensation fed forward + residual): its mean is what the torso
+    // needs at this operating point.
+    const double w = std::clamp(latch_window_ - phase_time_, 0.0, std::max(dt, 0.0));
+    F_sum_ += w * disturbance();
+    phase_time_ += w;
+    if (latch_window_ - phase_time_ <= 1e-9) {  // [s]; the sum of dt need not hit it exactly
+      F_from_ = compensation_wrench();
+      F_latched_ = phase_time_ > 0.0 ? Vec6(F_sum_ / phase_time_) : disturbance();
+      ramp_ = 0.0;
+      latch_phase_ = LatchPhase::kRamping;
+    }
+  }
+  if (latch_phase_ == LatchPhase::kRamping) {
+    ramp_ = s_.compensation_ramp > 0.0 ? std::min(1.0, ramp_ + dt / s_.compensation_ramp) : 1.0;
+    if (ramp_ >= 1.0) {
+      F_from_ = F_latched_;
+      phase_time_ = 0.0;
+      latch_phase_ = relatches_left_ > 0 ? LatchPhase::kSettling : LatchPhase::kHeld;
+    }
+  }
+}
+
+void WholeBodyController::start_window() noexcept {
+  latch_window_ = walking_ ? s_.latch_window : s_.latch_window_stand;
+  F_sum_.setZero();
+  phase_time_ = 0.0;
+  latch_phase_ = LatchPhase::kAveraging;
 }
 
 bool WholeBodyController::update(const Eigen::Matrix<double, 19, 1>& q, const Vec18& v,

@@ -34,6 +34,17 @@ struct ControllerSettings {
   bool compensation = false;      ///< eq. (29) on
   double estimate_time_constant = 0.05;  ///< [s] low-pass of F_hat = K_d e
   double compensation_ramp = 0.5;        ///< [s] blend-in of the latched F_hat
+  /// [s] walking: when compensation switches on, F_hat is averaged over this window (one
+  /// gait cycle, so the gait's own periodic torso error averages out) and the mean latched;
+  /// 0: the instantaneous F_hat of the switch-on tick (docs/controller.md).
+  double latch_window = 2.8;
+  double latch_window_stand = 0.1;       ///< [s] the same while standing (Targets::walking false)
+  /// Re-latches after the first: each waits relatch_delay after the ramp, averages the whole
+  /// estimate (compensation + residual K_d e) over a new window at the compensated
+  /// operating point, and ramps from the old latched value to the new one. 0: eq. (29) as
+  /// printed (one latch).
+  int relatch = 0;
+  double relatch_delay = 1.0;  ///< [s] settling of the impedance after a ramp, before a re-latch window
   double foot_radius = 0.031;            ///< [m] foot sphere radius
   double foot_sphere_offset = 0.02325;   ///< [m] sphere centre above the foot frame (its z)
   std::array<std::string, kFeet> foot_frames{"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"};
@@ -47,11 +58,13 @@ struct Targets {
   Mat3 R_WB = Mat3::Identity();
   Vec3 w_WB = Vec3::Zero(), dw_WB = Vec3::Zero();  ///< angular velocity / acceleration, world
   std::array<Vec3, kFeet> foot{}, foot_vel{}, foot_acc{};  ///< swing-foot contact points
+  bool walking = false;  ///< the gait is walking (any phase but stand): selects the latch window
 };
 
 /// The tasks for the gait's targets: the base origin is placed so that the COM lands on the
 /// gait's COM target (xy), with com_offset = p_COM - p_WB of this tick taken as constant;
-/// z is the gait's base height; the torso is level with the gait's heading.
+/// z is the gait's base height; the torso is level with the gait's heading; walking unless
+/// the gait's phase is stand.
 Targets make_targets(const GaitTargets& g, const Vec3& com_offset) noexcept;
 
 class WholeBodyController {
@@ -78,6 +91,11 @@ class WholeBodyController {
 
   /// Disturbance estimate: advances the low-pass of F_hat = K_d e (eq. 26, practical form of
   /// section 5.1.2) by dt and handles the compensation latch and ramp. Called by update.
+  /// When compensation switches on, the filtered F_hat is averaged over the latch window
+  /// (latch_window walking, latch_window_stand standing, chosen at the window's first tick
+  /// by the last targets' `walking`), the mean is latched (eq. 29) and then ramped in over
+  /// compensation_ramp; `relatch` times more, after relatch_delay, the estimate is averaged
+  /// and latched again. Switching off drops it, also in the middle of a window.
   void update_estimate(double dt) noexcept;
 
   // ---- results of the last tick ----
@@ -101,9 +119,17 @@ class WholeBodyController {
   const Vec6& torso_error() const noexcept { return e_b_; }      ///< x - x_d [m; rad] world
   const Vec6& torso_error_rate() const noexcept { return edot_b_; }
   const Vec3& foot_error(int f) const noexcept { return e_s_[static_cast<std::size_t>(f)]; }
-  /// Estimated disturbance wrench on the torso (world): latched compensation + residual.
-  Vec6 disturbance() const noexcept { return ramp_ * F_latched_ + F_filtered_; }
+  /// The wrench fed forward (eq. 29): the previous latched value blended into the latched one.
+  Vec6 compensation_wrench() const noexcept { return F_from_ + ramp_ * (F_latched_ - F_from_); }
+  /// Estimated disturbance wrench on the torso (world): compensation + residual K_d e.
+  Vec6 disturbance() const noexcept { return compensation_wrench() + F_filtered_; }
   bool compensating() const noexcept { return s_.compensation; }
+  /// Compensation is on and F_hat is being averaged over a latch window.
+  bool latching() const noexcept { return latch_phase_ == LatchPhase::kAveraging; }
+  /// The latched estimate of eq. (29) (zero before the first window ends and when off), and
+  /// its blend factor in [0, 1].
+  const Vec6& latched_estimate() const noexcept { return F_latched_; }
+  double compensation_blend() const noexcept { return ramp_; }
   StanceMask stance() const noexcept { return stance_; }
   const ContactQpResult& qp_result() const noexcept { return qp_.result(); }
   const ContactQp& qp() const noexcept { return qp_; }
@@ -134,9 +160,15 @@ class WholeBodyController {
   Vec6 F_b_ = Vec6::Zero(), e_b_ = Vec6::Zero(), edot_b_ = Vec6::Zero();
   Mat6 Lambda_b_ = Mat6::Identity();
   std::array<Vec3, kFeet> e_s_{};
-  Vec6 F_filtered_ = Vec6::Zero(), F_latched_ = Vec6::Zero();
+  enum class LatchPhase { kOff, kAveraging, kRamping, kSettling, kHeld };
+  void start_window() noexcept;
+  Vec6 F_filtered_ = Vec6::Zero(), F_latched_ = Vec6::Zero(), F_from_ = Vec6::Zero();
+  Vec6 F_sum_ = Vec6::Zero();  // time integral of the estimate over the latch window so far
+  double latch_window_ = 0.0, phase_time_ = 0.0;  // [s] this window's length, time in the phase
   double ramp_ = 0.0;
-  bool was_compensating_ = false;
+  int relatches_left_ = 0;
+  LatchPhase latch_phase_ = LatchPhase::kOff;
+  bool walking_ = false;  // Targets::walking of the last compute_motion_torque
 };
 
 }  // namespace legd::impedance_qp
