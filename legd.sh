@@ -17,7 +17,8 @@ werror=${LEGD_WERROR:-OFF}
 
 build() {
   "$root/tools/install-deps.sh"
-  cmake -S "$root" -B "$build_dir" -G Ninja -DCMAKE_BUILD_TYPE=Release -DLEGD_WERROR="$werror"
+  # -U: a build directory narrowed to some components (LEGD_COMPONENTS) builds all again.
+  cmake -S "$root" -B "$build_dir" -G Ninja -U LEGD_COMPONENTS -DCMAKE_BUILD_TYPE=Release -DLEGD_WERROR="$werror"
   cmake --build "$build_dir" -j "$jobs"
 }
 
