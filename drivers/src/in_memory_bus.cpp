@@ -35,6 +35,18 @@ std::pair<InMemoryCanBus, InMemoryCanBus> make_in_memory_bus_pair(
   return {InMemoryCanBus(shared, 0), InMemoryCanBus(shared, 1)};
 }
 
+InMemoryBusSet::InMemoryBusSet(std::size_t count, const InMemoryBusOptions& options) {
+  host.reserve(count);
+  devices.reserve(count);
+  for (std::size_t b = 0; b < count; ++b) {
+    auto [h, d] = make_in_memory_bus_pair(options);
+    host.push_back(std::move(h));
+    devices.push_back(std::move(d));
+  }
+  for (auto& bus : host) host_ptrs.push_back(&bus);
+  for (auto& bus : devices) device_ptrs.push_back(&bus);
+}
+
 std::size_t InMemoryCanBus::send(std::span<const CanFrame> frames) noexcept {
   if (!shared_) {
     counters_.tx_errors += frames.empty() ? 0 : 1;

@@ -46,19 +46,13 @@ void reseal(CanFrame& frame) {
 
 class SimCanTest : public ::testing::Test {
  protected:
-  explicit SimCanTest(bool lying = false, SimCanOptions options = {}) : config_(default_config()) {
+  explicit SimCanTest(bool lying = false, SimCanOptions options = {})
+      : config_(default_config()), buses_(config_.can.buses.size()) {
     sim::SimConfig sim_config = sim::sim_config_from(config_);
     robot_ = std::make_unique<sim::SimRobot>(sim_config);
     robot_->reset(lying ? robot_->lying_state() : robot_->standing_state());
-    for (std::size_t b = 0; b < config_.can.buses.size(); ++b) {
-      auto [host, devices] = drivers::make_in_memory_bus_pair();
-      host_.push_back(std::move(host));
-      devices_.push_back(std::move(devices));
-    }
-    for (auto& bus : host_) host_ptrs_.push_back(&bus);
-    for (auto& bus : devices_) device_ptrs_.push_back(&bus);
-    host_robot_ = std::make_unique<drivers::RobotInterface>(config_, host_ptrs_);
-    sim_ = std::make_unique<SimCanRobot>(config_, *robot_, device_ptrs_, options);
+    host_robot_ = std::make_unique<drivers::RobotInterface>(config_, buses_.host_ptrs);
+    sim_ = std::make_unique<SimCanRobot>(config_, *robot_, buses_.device_ptrs, options);
     commands_.assign(config_.num_joints(), JointCommand{});
   }
 
@@ -89,15 +83,12 @@ class SimCanTest : public ::testing::Test {
     return frame;
   }
   void send_raw(std::size_t joint, const CanFrame& frame) {
-    host_[config_.can.joints[joint].bus].send({&frame, 1});
+    buses_.host[config_.can.joints[joint].bus].send({&frame, 1});
   }
 
   const config::Config& config_;
   std::unique_ptr<sim::SimRobot> robot_;
-  std::vector<drivers::InMemoryCanBus> host_;
-  std::vector<drivers::InMemoryCanBus> devices_;
-  std::vector<drivers::CanBus*> host_ptrs_;
-  std::vector<drivers::CanBus*> device_ptrs_;
+  drivers::InMemoryBusSet buses_;
   std::unique_ptr<drivers::RobotInterface> host_robot_;
   std::unique_ptr<SimCanRobot> sim_;
   std::vector<JointCommand> commands_;
@@ -254,7 +245,7 @@ TEST_F(SimCanTest, BadCommandsAreRejectedAndCountedByTheDrives) {
 TEST_F(SimCanTest, SilencedDrivesDampWithinTheirWatchdogThenSwitchOff) {
   SimCanOptions options;
   options.watchdog_off_periods = 40;
-  sim_ = std::make_unique<SimCanRobot>(config_, *robot_, device_ptrs_, options);
+  sim_ = std::make_unique<SimCanRobot>(config_, *robot_, buses_.device_ptrs, options);
   for (std::size_t j = 0; j < commands_.size(); ++j) {
     commands_[j].mode = Mode::kJointImpedance;
     commands_[j].position = robot_->sensors().q[j];
@@ -362,10 +353,10 @@ TEST_F(SimCanTest, DelayedRepliesCarryTheirOwnTicksCounter) {
     protocol::Sync sync{t};
     CanFrame frame;
     ASSERT_EQ(protocol::encode_sync(sync, frame), protocol::EncodeStatus::kOk);
-    host_[1].send({&frame, 1});
+    buses_.host[1].send({&frame, 1});
     sim_->serve();
     std::array<CanFrame, 16> rx;
-    const std::size_t n = host_[1].receive(rx);
+    const std::size_t n = buses_.host[1].receive(rx);
     for (std::size_t i = 0; i < n; ++i) {
       protocol::DriveState state;
       if (protocol::decode_drive_state(rx[i], 1, state) == DecodeStatus::kOk) {
@@ -381,18 +372,9 @@ TEST_F(SimCanTest, SameSeedSameRepliesByteForByte) {
   auto run = [&](std::vector<CanFrame>& out) {
     sim::SimRobot robot(sim::sim_config_from(config_));
     robot.reset(robot.standing_state());
-    std::vector<drivers::InMemoryCanBus> host;
-    std::vector<drivers::InMemoryCanBus> devices;
-    std::vector<drivers::CanBus*> host_ptrs;
-    std::vector<drivers::CanBus*> device_ptrs;
-    for (std::size_t b = 0; b < config_.can.buses.size(); ++b) {
-      auto [h, d] = drivers::make_in_memory_bus_pair();
-      host.push_back(std::move(h));
-      devices.push_back(std::move(d));
-    }
-    for (auto& b : host) host_ptrs.push_back(&b);
-    for (auto& b : devices) device_ptrs.push_back(&b);
-    SimCanRobot sim(config_, robot, device_ptrs);
+    drivers::InMemoryBusSet buses(config_.can.buses.size());
+    std::vector<drivers::InMemoryCanBus>& host = buses.host;
+    SimCanRobot sim(config_, robot, buses.device_ptrs);
     for (std::uint32_t t = 1; t <= 50; ++t) {
       for (auto& b : host) {
         CanFrame frame;

@@ -13,6 +13,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <vector>
 #include <utility>
 
 #include "legd/drivers/can_bus.hpp"
@@ -60,5 +61,19 @@ class InMemoryCanBus final : public CanBus {
 /// @throws std::invalid_argument capacity 0.
 std::pair<InMemoryCanBus, InMemoryCanBus> make_in_memory_bus_pair(
     const InMemoryBusOptions& options = {});
+
+/// `count` connected pairs and the pointer lists the two sides take: the host's
+/// (RobotInterface) and the devices' (a simulated robot). Not copyable; moving keeps the
+/// pointers valid (the vectors' elements stay where they are). Not real-time safe.
+struct InMemoryBusSet {
+  explicit InMemoryBusSet(std::size_t count, const InMemoryBusOptions& options = {});
+  InMemoryBusSet(const InMemoryBusSet&) = delete;
+  InMemoryBusSet& operator=(const InMemoryBusSet&) = delete;
+  InMemoryBusSet(InMemoryBusSet&&) = default;
+  InMemoryBusSet& operator=(InMemoryBusSet&&) = default;
+
+  std::vector<InMemoryCanBus> host, devices;
+  std::vector<CanBus*> host_ptrs, device_ptrs;
+};
 
 }  // namespace legd::drivers
