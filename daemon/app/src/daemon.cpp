@@ -139,7 +139,107 @@ DaemonCore::DaemonCore(const config::Config& config, drivers::RobotInterface& ro
   est_in_.dt = period_s_;
 }
 
-DaemonCore::~DaemonCore() = default;
+DaemonCore::~DaemonCore() {
+  // Switches still in flight (the threads have stopped): delete what the rings hold.
+  controller::ControllerInstance* c = nullptr;
+  while (offered_.try_pop(c)) delete c;
+  while (retired_.try_pop(c)) delete c;
+}
+
+std::string DaemonCore::replacement_problem(const controller::ControllerInstance& next) const {
+  if (next.state() != controller::Lifecycle::kConfigured) {
+    return std::string("the new controller is ") + controller::lifecycle_name(next.state()) +
+           ", not configured";
+  }
+  std::vector<const ParamSpec*> running;
+  for (const ParamSpec& p : params_.all()) {
+    if (p.owner == ParamOwner::kController) running.push_back(&p);
+  }
+  const auto offered = next.params();
+  const std::string who = "controller '" + next.plugin().name() + "' (" + next.plugin().path().string() + ")";
+  const std::string restart = "; a different parameter table needs a restart of legd";
+  if (offered.size() != running.size()) {
+    return who + " declares " + std::to_string(offered.size()) + " parameters, the running one " +
+           std::to_string(running.size()) + restart;
+  }
+  for (std::size_t i = 0; i < offered.size(); ++i) {
+    const controller::ParamInfo& a = offered[i];
+    const ParamSpec& b = *running[i];
+    const std::string name = "controller/" + a.name;
+    std::string what;
+    if (name != b.name) {
+      what = "is '" + name + "' where the running table has '" + b.name + "'";
+    } else if (a.unit != b.unit) {
+      what = "has unit '" + a.unit + "', the running one '" + b.unit + "'";
+    } else if (a.min != b.min || a.max != b.max) {
+      what = "has range [" + std::to_string(a.min) + ", " + std::to_string(a.max) + "], the running one [" +
+             std::to_string(b.min) + ", " + std::to_string(b.max) + "]";
+    } else if (a.flags != b.flags || a.index != b.index) {
+      what = "has other flags or another index";
+    }
+    if (!what.empty()) return who + ": parameter " + std::to_string(i) + " " + what + restart;
+  }
+  return "";
+}
+
+bool DaemonCore::offer_controller(std::unique_ptr<controller::ControllerInstance>& next) {
+  if (!next) throw std::invalid_argument("offer_controller: no controller");
+  if (const std::string why = replacement_problem(*next); !why.empty()) throw std::invalid_argument(why);
+  if (in_flight_ != nullptr) return false;
+  controller::ControllerInstance* raw = next.get();
+  if (!offered_.try_push(raw)) return false;  // cannot happen with one switch in flight
+  in_flight_ = raw;
+  (void)next.release();
+  return true;
+}
+
+std::unique_ptr<controller::ControllerInstance> DaemonCore::take_retired() {
+  controller::ControllerInstance* old = nullptr;
+  if (in_flight_ == nullptr || !retired_.try_pop(old)) return nullptr;
+  controller_name_ = in_flight_->plugin().name();
+  in_flight_ = nullptr;
+  return std::unique_ptr<controller::ControllerInstance>(old);
+}
+
+bool DaemonCore::maybe_switch_controller(std::uint64_t tick) noexcept {
+  if (offered_.empty()) return false;
+  const State state = safety_.state();
+  const bool active = controller_ && controller_->state() == controller::Lifecycle::kActive;
+  if (state == State::kControl && active) {
+    // Standing still by the running controller's own plan: four feet down, no walking
+    // command (a gait that is finishing its last step still plans a swing).
+    if (plugin_state_.command.mode != LEGD_MODE_STAND || !have_plan_) return false;
+    for (std::size_t f = 0; f < LEGD_NUM_FEET; ++f) {
+      if (planned_stance_[f] == 0) return false;
+    }
+  }
+  controller::ControllerInstance* next = nullptr;
+  if (!offered_.try_pop(next)) return false;
+  if (active) (void)controller_->deactivate();
+  controller::ControllerInstance* old = controller_.release();
+  controller_.reset(next);
+  (void)retired_.try_push(old);  // room: one switch in flight, the main thread drains
+  ++totals_.controller_switches;
+  EventRecord e;
+  e.code = EventCode::kControllerSwitched;
+  e.detail = static_cast<std::int32_t>(totals_.controller_switches);
+  e.from = state;
+  e.to = state;
+  safety_.record(e);
+  // The telemetry's copy of the parameter values: the new instance's, in table order.
+  const auto specs = params_.all();
+  for (std::uint32_t i = 0; i < specs.size(); ++i) {
+    if (specs[i].owner != ParamOwner::kController) continue;
+    AckRecord a;
+    a.tick = tick;
+    a.utime_us = record_.utime_us;
+    a.refresh = true;
+    a.table_index = i;
+    a.ok = controller_->get_param(specs[i].index, a.value) == LEGD_STATUS_OK;
+    if (!acks_.try_push(a)) ++totals_.acks_dropped;
+  }
+  return state == State::kControl && active;
+}
 
 void DaemonCore::begin_tick(const LoopTick& /*t*/, std::int64_t utime_us) noexcept {
   record_.utime_us = utime_us;
@@ -431,6 +531,8 @@ void DaemonCore::end_tick(const LoopTick& t, std::uint32_t consecutive_overruns)
   run_estimator(tick);
   fill_plugin_state(tick);
 
+  const bool activate_switched = maybe_switch_controller(tick);
+
   record_.controller_ran = false;
   record_.fault_levels = fs.faults;
   const SafetyOutput& o = safety_.output();
@@ -442,6 +544,8 @@ void DaemonCore::end_tick(const LoopTick& t, std::uint32_t consecutive_overruns)
         validator_.reset({tau_.data(), joints_});
         if (controller_->state() == controller::Lifecycle::kActive) (void)controller_->deactivate();
         st = controller_->activate(plugin_state_);
+      } else if (activate_switched) {
+        st = controller_->activate(plugin_state_);  // the validator keeps its history
       }
       if (st == LEGD_STATUS_OK) st = controller_->update(plugin_state_, out_);
     }

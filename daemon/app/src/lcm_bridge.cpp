@@ -65,7 +65,8 @@ struct LcmBridge::Impl {
   std::vector<double> values;            // current value of each table entry (telemetry thread)
   std::vector<std::int64_t> value_utime;  // when it came into force
   std::mutex events_mutex;               // receive thread -> telemetry thread
-  std::deque<legd_msgs::event_t> intake_events;
+  std::deque<legd_msgs::event_t> intake_events;  // also post_event's
+  std::string controller_name;                    // set_controller_name -> info
   std::int64_t event_sequence = 0;
   std::uint64_t events_dropped_seen = 0;
   std::uint64_t last_tick = 0;
@@ -89,6 +90,23 @@ LcmBridge::LcmBridge(DaemonCore& core, const config::Config& config)
 }
 
 LcmBridge::~LcmBridge() { stop(); }
+
+void LcmBridge::post_event(std::int8_t severity, std::int32_t code, const std::string& source,
+                           const std::string& text) {
+  legd_msgs::event_t e;
+  e.utime = now_us();
+  e.severity = severity;
+  e.code = code;
+  e.source = source;
+  e.text = text;
+  const std::lock_guard<std::mutex> lock(impl_->events_mutex);
+  impl_->intake_events.push_back(std::move(e));
+}
+
+void LcmBridge::set_controller_name(const std::string& name) {
+  const std::lock_guard<std::mutex> lock(impl_->events_mutex);
+  impl_->controller_name = name;
+}
 
 void LcmBridge::start() {
   stop_ = false;
@@ -205,6 +223,8 @@ void LcmBridge::drain_once() {
     {
       const std::lock_guard<std::mutex> lock(m.events_mutex);
       pending.swap(m.intake_events);
+      if (!m.controller_name.empty()) m.info.controller_name = std::move(m.controller_name);
+      m.controller_name.clear();
     }
     for (auto& ev : pending) {
       ev.sequence = m.event_sequence++;
@@ -238,6 +258,14 @@ void LcmBridge::drain_once() {
   AckRecord a;
   bool republish = false;
   while (core_.acks().try_pop(a)) {
+    if (a.refresh) {  // a controller switch: the new instance's values, no request to answer
+      if (a.ok && a.table_index < specs.size()) {
+        m.values[a.table_index] = a.value;
+        m.value_utime[a.table_index] = a.utime_us;
+      }
+      republish = true;
+      continue;
+    }
     legd_msgs::param_ack_t ack;
     ack.utime = a.utime_us;
     ack.request_id = a.request_id;

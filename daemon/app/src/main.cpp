@@ -13,15 +13,24 @@
 // is the same, the controller's clock is still the tick, nothing else changes. Never
 // on a robot: its figures say nothing about real-time behaviour.
 //
+// SIGHUP (systemctl reload legd) reloads the controller: the same plugin file and YAML,
+// read again, loaded and configured on the main thread, switched in by the real-time
+// thread at a tick boundary where the robot stands (DaemonCore::offer_controller); a
+// reload that fails (bad YAML, another parameter table, a plugin file replaced since it
+// was loaded) leaves the running controller alone and says why, in the log and on
+// LEGD_EVENT (docs/daemon.md, "Reloading the controller").
+//
 // Stops on SIGINT/SIGTERM: DAMPING for 0.1 s, then exit (the drives' own watchdogs take
 // over from there). Prints the run's figures (FIGURE lines) on exit. Exit status 0 after
 // a clean stop, 1 on a start-up error (the message names the file, key or field), 2 on
 // bad usage.
 #include <poll.h>
+#include <sys/stat.h>
 #include <pthread.h>
 #include <systemd/sd-daemon.h>
 
 #include <CLI/CLI.hpp>
+#include <legd_msgs/event_t.hpp>
 #include <atomic>
 #include <cmath>
 #include <csignal>
@@ -49,7 +58,25 @@
 namespace {
 
 std::atomic<bool> g_stop{false};
+std::atomic<bool> g_reload{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
+extern "C" void on_reload(int) { g_reload.store(true); }
+
+// Identity of a plugin file, to tell a rebuilt one: the dynamic loader hands out the
+// copy already loaded for a path (the running instance keeps it loaded), not the new build.
+struct FileId {
+  dev_t dev = 0;
+  ino_t ino = 0;
+  std::int64_t mtime_ns = 0;
+  bool known = false;
+  bool operator==(const FileId&) const = default;
+};
+FileId file_id(const std::string& path) {
+  struct stat st{};
+  if (path.find('/') == std::string::npos || ::stat(path.c_str(), &st) != 0) return {};
+  return {st.st_dev, st.st_ino, static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1'000'000'000 + st.st_mtim.tv_nsec,
+          true};
+}
 
 struct Options {
   std::string config = "/etc/legd/legd.yaml";
@@ -140,6 +167,7 @@ int main(int argc, char** argv) {
 
     const dynamics::Model model = dynamics::model_from_urdf_file(cfg.robot.urdf.string());
     const legd_robot_info info = daemon::robot_info_from(cfg);
+    const FileId plugin_file = file_id(cfg.controller.plugin.string());
     auto ctrl = controller::make_controller(cfg.controller.plugin, cfg.controller.config, info);
     log->info("controller {} {} from {}", ctrl->plugin().name(), ctrl->plugin().version(),
               cfg.controller.plugin.string());
@@ -154,6 +182,7 @@ int main(int argc, char** argv) {
 
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
+    std::signal(SIGHUP, on_reload);
 
     RunStats stats;
     std::atomic<bool> rt_ready{false};
@@ -234,10 +263,50 @@ int main(int argc, char** argv) {
     sd_notify(0, "READY=1");
     log->info("running at {} Hz on {} buses; LCM {}", cfg.loop.rate_hz, buses.size(), cfg.lcm.url);
 
+    // A reload, on this thread: load and configure, check, offer; the real-time thread
+    // switches; the replaced instance comes back here to be destroyed.
+    auto reload = [&] {
+      const std::string what = cfg.controller.plugin.string() + " with " + cfg.controller.config.string();
+      auto refuse = [&](const std::string& why) {
+        log->error("reload of {} refused, the running controller stays: {}", what, why);
+        bridge.post_event(legd_msgs::event_t::SEVERITY_ERROR, 601, "daemon/controller",
+                          "reload refused, the running controller stays: " + why);
+      };
+      if (core.switch_in_flight()) return refuse("the previous reload has not been switched in yet");
+      if (file_id(cfg.controller.plugin.string()) != plugin_file) {
+        return refuse(cfg.controller.plugin.string() +
+                      " has changed on disk since legd loaded it (a new build): the loaded copy stays "
+                      "in use while it runs, so restart legd to run the new build");
+      }
+      try {
+        auto next = controller::make_controller(cfg.controller.plugin, cfg.controller.config, info);
+        const std::string name = next->plugin().name() + " " + next->plugin().version();
+        if (!core.offer_controller(next)) return refuse("a switch is in flight");
+        log->info("reload: {} configured from {}; switching at the next tick boundary where the robot stands",
+                  name, cfg.controller.config.string());
+        bridge.post_event(legd_msgs::event_t::SEVERITY_INFO, 600, "daemon/controller",
+                          "reload: " + name + " configured from " + cfg.controller.config.string() +
+                              ", switching where the robot stands");
+      } catch (const std::exception& e) {
+        refuse(e.what());
+      }
+    };
+
     const auto start = std::chrono::steady_clock::now();
     std::uint64_t last_tick = 0;
     while (!g_stop.load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (g_reload.exchange(false)) {
+        sd_notify(0, "RELOADING=1");
+        reload();
+        sd_notify(0, "READY=1");
+      }
+      if (core.switch_in_flight()) {
+        if (auto old = core.take_retired(); old || !core.switch_in_flight()) {
+          bridge.set_controller_name(core.controller_name());
+          log->info("controller {} switched in; the replaced instance destroyed", core.controller_name());
+        }  // `old` is destroyed here, off the real-time thread
+      }
       const std::uint64_t tick = bridge.counters().last_tick.load();
       if (tick != last_tick) sd_notify(0, "WATCHDOG=1");  // only while the loop is alive
       last_tick = tick;
@@ -279,6 +348,7 @@ int main(int argc, char** argv) {
     figure("daemon.telemetry_dropped", static_cast<double>(tot.telemetry_dropped), "count");
     figure("daemon.lcm_published", static_cast<double>(bridge.counters().published.load()), "count");
     figure("daemon.requests_refused", static_cast<double>(bridge.counters().requests_refused.load()), "count");
+    figure("daemon.controller_switches", static_cast<double>(tot.controller_switches), "count");
     std::fflush(stdout);
     log->info("stopped in {} after {} ticks", daemon::state_name(core.safety().state()), tot.ticks);
     return 0;

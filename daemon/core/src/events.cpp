@@ -70,6 +70,7 @@ const char* fault_of_code(EventCode c) noexcept {
 }  // namespace
 
 const char* event_source(const EventRecord& e) noexcept {
+  if (e.code == EventCode::kControllerSwitched) return "daemon/controller";
   return fault_of_code(e.code) != nullptr ? "daemon/safety" : "daemon/mode";
 }
 
@@ -86,6 +87,9 @@ std::string describe(const EventRecord& e) {
   } else if (e.code == EventCode::kRequestAccepted) {
     std::snprintf(buf, sizeof buf, "request %s (id %lld): %s -> %s", request_name(e.request),
                   static_cast<long long>(e.request_id), state_name(e.from), state_name(e.to));
+  } else if (e.code == EventCode::kControllerSwitched) {
+    std::snprintf(buf, sizeof buf, "controller switched (switch %d) in %s%s", static_cast<int>(e.detail),
+                  state_name(e.from), e.from == State::kControl ? ", activated from the measured state" : "");
   } else {
     std::snprintf(buf, sizeof buf, "%s complete: %s -> %s",
                   e.code == EventCode::kStandUpComplete ? "stand-up" : "sit-down",

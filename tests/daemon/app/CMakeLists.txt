@@ -4,10 +4,16 @@ if(NOT TARGET legd::daemon_app OR NOT TARGET legd::sim_can OR NOT TARGET impedan
 endif()
 legd_add_controller_plugin(test_plugin_hold_fault SOURCES plugins/hold_fault.cpp)
 
-legd_add_test(test_daemon_sim SOURCES daemon_sim_test.cpp
-  LIBS legd::daemon_app legd::sim_can legd::sim legd::dynamics_urdf legd::test_support
-  LABELS daemon TIMEOUT 600)
-target_compile_definitions(test_daemon_sim PRIVATE
-  LEGD_TEST_IMPEDANCE_QP="$<TARGET_FILE:impedance_qp>"
-  LEGD_TEST_HOLD_FAULT="$<TARGET_FILE:test_plugin_hold_fault>")
-add_dependencies(test_daemon_sim impedance_qp test_plugin_hold_fault)
+# A test of the daemon's tick with the simulated robot (sim_harness.hpp) and both plugins.
+function(legd_daemon_sim_test name source)
+  legd_add_test(${name} SOURCES ${source}
+    LIBS legd::daemon_app legd::sim_can legd::sim legd::dynamics_urdf legd::test_support
+    LABELS daemon TIMEOUT 600)
+  target_compile_definitions(${name} PRIVATE
+    LEGD_TEST_IMPEDANCE_QP="$<TARGET_FILE:impedance_qp>"
+    LEGD_TEST_HOLD_FAULT="$<TARGET_FILE:test_plugin_hold_fault>")
+  add_dependencies(${name} impedance_qp test_plugin_hold_fault)
+endfunction()
+
+legd_daemon_sim_test(test_daemon_sim daemon_sim_test.cpp)
+legd_daemon_sim_test(test_controller_switch controller_switch_test.cpp)

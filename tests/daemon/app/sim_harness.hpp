@@ -4,6 +4,7 @@
 // no sockets, no LCM. Each tick: the core sends SYNC, the simulated robot steps the
 // physics one period and answers, the core collects and runs the rest of its tick.
 // Deterministic: the same commands give the same run. For tests and the tick benchmark.
+#include <cstdio>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,15 +29,9 @@ class DaemonSim {
       : config_(config) {
     robot_ = std::make_unique<sim::SimRobot>(sim::sim_config_from(config_));
     robot_->reset(lying ? robot_->lying_state() : robot_->standing_state());
-    for (std::size_t b = 0; b < config_.can.buses.size(); ++b) {
-      auto [host, devices] = drivers::make_in_memory_bus_pair();
-      host_.push_back(std::move(host));
-      devices_.push_back(std::move(devices));
-    }
-    for (auto& bus : host_) host_ptrs_.push_back(&bus);
-    for (auto& bus : devices_) device_ptrs_.push_back(&bus);
-    interface_ = std::make_unique<drivers::RobotInterface>(config_, host_ptrs_);
-    sim_ = std::make_unique<sim_can::SimCanRobot>(config_, *robot_, device_ptrs_);
+    buses_ = std::make_unique<drivers::InMemoryBusSet>(config_.can.buses.size());
+    interface_ = std::make_unique<drivers::RobotInterface>(config_, buses_->host_ptrs);
+    sim_ = std::make_unique<sim_can::SimCanRobot>(config_, *robot_, buses_->device_ptrs);
     model_ = std::make_unique<dynamics::Model>(dynamics::model_from_urdf_file(config_.robot.urdf.string()));
     const legd_robot_info info = daemon::robot_info_from(config_);
     core_ = std::make_unique<daemon::DaemonCore>(config_, *interface_, *model_,
@@ -103,6 +98,31 @@ class DaemonSim {
     return ev;
   }
 
+  /// Ticks until the safety machine is in `state` (at most `max_ticks`); returns the
+  /// ticks it took, or -1 (and prints the events on the way, to say why).
+  int run_until(daemon::State state, int max_ticks) {
+    std::vector<daemon::EventRecord> seen;
+    for (int k = 1; k <= max_ticks; ++k) {
+      tick();
+      for (const auto& e : drain()) seen.push_back(e);
+      if (core_->safety().state() == state) return k;
+    }
+    for (const auto& e : seen)
+      std::printf("event at tick %llu: %s\n", static_cast<unsigned long long>(e.tick), daemon::describe(e).c_str());
+    return -1;
+  }
+  /// From lying: the first replies, DAMPING, STAND_UP, CONTROL after the interpolation.
+  /// Returns false (with the state printed) if CONTROL is not reached.
+  bool stand_up() {
+    for (int k = 0; k < 40; ++k) tick();
+    if (!request(daemon::Request::kDamping) || run_until(daemon::State::kDamping, 4) != 1) return false;
+    if (!request(daemon::Request::kStandUp)) return false;
+    const int n = run_until(daemon::State::kControl,
+                            static_cast<int>(config_.daemon.stand_up_duration / period()) + 10);
+    if (n < 0) std::printf("never reached CONTROL; state %s\n", daemon::state_name(core_->safety().state()));
+    return n > 0;
+  }
+
   daemon::DaemonCore& core() { return *core_; }
   sim::SimRobot& robot() { return *robot_; }
   sim_can::SimCanRobot& sim() { return *sim_; }
@@ -113,8 +133,7 @@ class DaemonSim {
  private:
   const config::Config& config_;
   std::unique_ptr<sim::SimRobot> robot_;
-  std::vector<drivers::InMemoryCanBus> host_, devices_;
-  std::vector<drivers::CanBus*> host_ptrs_, device_ptrs_;
+  std::unique_ptr<drivers::InMemoryBusSet> buses_;
   std::unique_ptr<drivers::RobotInterface> interface_;
   std::unique_ptr<sim_can::SimCanRobot> sim_;
   std::unique_ptr<dynamics::Model> model_;

@@ -70,6 +70,7 @@ enum class EventCode : std::int32_t {
   kRequestAccepted = 100,  ///< a transition asked for by the operator
   kStandUpComplete = 101,  ///< STAND_UP -> CONTROL at the end of the interpolation
   kSitDownComplete = 102,  ///< SIT_DOWN -> DAMPING at the end of the interpolation
+  kControllerSwitched = 103,  ///< a reloaded controller took over (detail: switch count)
   kFaultDriveStale = 200,  ///< + to_state DAMPING (or ESTOP/DAMPING kept)
   kFaultOverruns = 201,
   kFaultPluginError = 202,

@@ -174,10 +174,13 @@ class SafetyMachine {
   };
   [[nodiscard]] static TableEntry table(State from, Request r) noexcept;
 
+  /// Records an event that is not a transition of this machine (e.g. a controller
+  /// switch), in the same numbered sequence; sequence and tick are filled in. Real-time safe.
+  void record(const EventRecord& e) noexcept;
+
  private:
   void enter(State to, EventCode code, Request r, std::int64_t request_id, std::int16_t joint,
              std::int32_t detail, Severity severity) noexcept;
-  void record(const EventRecord& e) noexcept;
   void fill_interpolation(const std::array<double, kMaxJoints>& from,
                           const std::array<double, kMaxJoints>& to,
                           std::uint64_t duration) noexcept;

@@ -14,10 +14,17 @@
 // simulated robot in one process (no clock at all), so the daemon is deterministic
 // given its inputs: the controller's only clock is the tick.
 //
-// Real-time safe: begin_tick, collect, replies_complete, end_tick, offer_controller's
-// RT half (the swap happens inside end_tick), the accessors. They never allocate, lock,
-// log, throw or block (the buses' send/receive are non-blocking system calls).
-// Not real-time safe: construction (loads nothing itself, but allocates and throws).
+// Switching the controller (legd reloads it on SIGHUP): the main thread loads and
+// configures a new instance, checks it with replacement_problem() and hands it over
+// with offer_controller(); end_tick takes it at a tick boundary (see offer_controller)
+// and hands the replaced instance back through take_retired(), to be destroyed off the
+// real-time thread. One switch is in flight at a time.
+//
+// Real-time safe: begin_tick, collect, replies_complete, end_tick (the switch itself
+// happens inside it: two pointer moves through SPSC rings), the accessors. They never
+// allocate, lock, log, throw or block (the buses' send/receive are non-blocking system
+// calls). Not real-time safe: construction (loads nothing itself, but allocates and
+// throws), replacement_problem, offer_controller, take_retired.
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -73,6 +80,7 @@ struct RunTotals {
   std::uint64_t estimator_rejected = 0;
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t acks_dropped = 0;
+  std::uint64_t controller_switches = 0;
 };
 
 class DaemonCore {
@@ -120,8 +128,31 @@ class DaemonCore {
   [[nodiscard]] const std::string& param_description(std::size_t i) const noexcept {
     return param_descriptions_[i];
   }
-  /// Name of the loaded controller plugin ("" if none).
+  /// Name of the loaded controller plugin ("" if none); after a switch, once
+  /// take_retired() has returned the replaced instance. Main thread.
   [[nodiscard]] const std::string& controller_name() const noexcept { return controller_name_; }
+
+  // ---- switching the controller (main thread) ----
+  /// Why `next` cannot replace the running controller, "" if it can: it must be
+  /// configured (not active) and declare exactly the running table of parameters (name,
+  /// unit, range, flags, index), since requests are checked against the table built at
+  /// start-up on the LCM thread, by index. A new table needs a restart.
+  [[nodiscard]] std::string replacement_problem(const controller::ControllerInstance& next) const;
+  /// Hands `next` to the real-time thread. end_tick switches to it at the first tick
+  /// boundary at which the robot is not in CONTROL, or is in CONTROL standing on four
+  /// feet by the running controller's plan with no walking command (never mid-stride).
+  /// In CONTROL the old instance is deactivated and the new one activated from that
+  /// tick's measured state; the validator's rate limit keeps its history, so a new
+  /// controller whose first torques jump is stopped there (DAMPING). Elsewhere the new
+  /// instance is activated when CONTROL starts, as at start-up. Returns false, leaving
+  /// `next` untouched, while a switch is in flight (offered, its retired instance not yet
+  /// taken back). Throws std::invalid_argument with replacement_problem().
+  bool offer_controller(std::unique_ptr<controller::ControllerInstance>& next);
+  /// Whether an offered controller has been switched in and the one it replaced can be
+  /// destroyed: returns that one (null before; null also when nothing was running).
+  /// Completes the switch: the name is the new one's from then on.
+  [[nodiscard]] std::unique_ptr<controller::ControllerInstance> take_retired();
+  [[nodiscard]] bool switch_in_flight() const noexcept { return in_flight_ != nullptr; }
 
   // ---- inspection (RT thread, or after it stopped) ----
   [[nodiscard]] const SafetyMachine& safety() const noexcept { return safety_; }
@@ -140,6 +171,9 @@ class DaemonCore {
   /// The commands to send this tick (plugin output in CONTROL, else the machine's).
   void choose_commands() noexcept;
   void send_and_record(std::uint64_t tick) noexcept;
+  /// Takes an offered controller if the robot is where a switch may happen; true if the
+  /// new one must be activated this tick (it replaced an active one in CONTROL).
+  bool maybe_switch_controller(std::uint64_t tick) noexcept;
 
   const std::uint32_t joints_;
   const double period_s_;
@@ -154,6 +188,11 @@ class DaemonCore {
   IntakeLimits intake_limits_;
   std::unique_ptr<controller::ControllerInstance> controller_;
   std::string controller_name_;
+  // A switch: main thread -> RT (the new instance), RT -> main thread (the old one, or
+  // null). Raw pointers in flight; owned by whoever holds them, deleted off the RT thread.
+  SpscRing<controller::ControllerInstance*, 2> offered_;
+  SpscRing<controller::ControllerInstance*, 2> retired_;
+  const controller::ControllerInstance* in_flight_ = nullptr;  // main thread
   ParamTable params_;
   std::vector<double> param_defaults_;
   std::vector<double> param_initial_;

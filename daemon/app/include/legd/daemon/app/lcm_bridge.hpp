@@ -51,6 +51,13 @@ class LcmBridge {
   void start();
   /// Drains what is left in the rings, then stops and joins both threads.
   void stop();
+  /// Publishes an event_t (and logs it) from a thread that is neither of the bridge's
+  /// nor the real-time one, e.g. the main thread's reload result. Any thread; not
+  /// real-time safe (takes the receive thread's event mutex).
+  void post_event(std::int8_t severity, std::int32_t code, const std::string& source,
+                  const std::string& text);
+  /// The controller name robot_info_t carries from now on (after a switch). Any thread.
+  void set_controller_name(const std::string& name);
   [[nodiscard]] const BridgeCounters& counters() const noexcept { return counters_; }
   /// Monotonic time in microseconds (the clock of every utime).
   static std::int64_t now_us() noexcept;

@@ -78,6 +78,9 @@ struct AckRecord {
   bool is_set = false;              ///< param_set (else param_get)
   bool all_params = false;          ///< a get of the whole list: republish param_list_t
   bool ok = false;
+  /// No request: the value in force after a controller switch, for the telemetry's copy
+  /// of the table (nothing is published for it but the next param_list_t).
+  bool refresh = false;
   std::int32_t status = 0;          ///< the owner's LEGD_STATUS_* when !ok
   std::uint32_t table_index = 0;    ///< index into the daemon's ParamTable::all()
   double value = 0.0;               ///< value in force after handling it
@@ -85,7 +88,7 @@ struct AckRecord {
 static_assert(std::is_trivially_copyable_v<AckRecord>);
 
 using TelemetryRing = SpscRing<TelemetryRecord, 256>;
-using AckRing = SpscRing<AckRecord, 64>;
+using AckRing = SpscRing<AckRecord, 256>;  // room for a whole table's refresh
 using TimingRing = SpscRing<LoopTimingSummary, 16>;
 
 }  // namespace legd::daemon
