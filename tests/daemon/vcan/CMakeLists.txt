@@ -6,27 +6,31 @@ if(NOT TARGET legd OR NOT TARGET legd-sim OR NOT TARGET legd-ctl OR NOT TARGET l
 endif()
 set(vcan_run ${PROJECT_SOURCE_DIR}/tools/vcan-run)
 
+# legd_daemon_vcan_test(NAME COMMAND...): inside tools/vcan-run -n 4, label vcan, the lock.
+function(legd_daemon_vcan_test name)
+  add_test(NAME ${name} COMMAND ${vcan_run} -n 4 --timeout 900 -- ${ARGN})
+  set_tests_properties(${name} PROPERTIES LABELS "vcan;daemon" TIMEOUT 1000 RESOURCE_LOCK legd_daemon_uml)
+endfunction()
+
 # Stand up from lying, walk 0.2 m, refused parameter requests, sit down: legd-ctl and
 # legd-tune over LCM, the estimator in the loop.
-add_test(NAME test_daemon_mission_vcan
-         COMMAND ${vcan_run} -n 4 --timeout 900 --
-                 ${PROJECT_SOURCE_DIR}/tools/sim-mission.sh ${PROJECT_BINARY_DIR}
-                 ${CMAKE_CURRENT_BINARY_DIR}/mission 0.2 0.1)
-set_tests_properties(test_daemon_mission_vcan PROPERTIES LABELS "vcan;daemon" TIMEOUT 1000
-                     ENVIRONMENT "LEGD_MISSION_CHECKS=1" RESOURCE_LOCK legd_daemon_uml)
+legd_daemon_vcan_test(test_daemon_mission_vcan ${PROJECT_SOURCE_DIR}/tools/sim-mission.sh ${PROJECT_BINARY_DIR}
+                      ${CMAKE_CURRENT_BINARY_DIR}/mission 0.2 0.1)
+set_tests_properties(test_daemon_mission_vcan PROPERTIES ENVIRONMENT "LEGD_MISSION_CHECKS=1")
 
 # A recorded run replayed: the daemon sends exactly the recorded commands.
-add_test(NAME test_daemon_replay_vcan
-         COMMAND ${vcan_run} -n 4 --timeout 900 --
-                 ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-set_tests_properties(test_daemon_replay_vcan PROPERTIES LABELS "vcan;daemon" TIMEOUT 1000
-                     RESOURCE_LOCK legd_daemon_uml)
+legd_daemon_vcan_test(test_daemon_replay_vcan ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh ${PROJECT_BINARY_DIR}
+                      ${PROJECT_SOURCE_DIR})
 
 # Faults over vcan: a silent drive damps within 10 ms; a NaN plugin output never reaches the bus.
 if(TARGET test_plugin_hold_fault)
-  add_test(NAME test_daemon_faults_vcan
-           COMMAND ${vcan_run} -n 4 --timeout 900 --
-                   ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(test_daemon_faults_vcan PROPERTIES LABELS "vcan;daemon" TIMEOUT 1000
-                       RESOURCE_LOCK legd_daemon_uml)
+  legd_daemon_vcan_test(test_daemon_faults_vcan ${CMAKE_CURRENT_SOURCE_DIR}/faults_test.sh ${PROJECT_BINARY_DIR}
+                        ${PROJECT_SOURCE_DIR})
+endif()
+
+# Bad LCM requests and controller reloads (SIGHUP) against the running daemon.
+if(TARGET legd::lcm_tools AND TARGET legd-tune)
+  legd_add_executable(legd-test-bad-requests SOURCES bad_requests.cpp DEPS legd::lcm_tools)
+  legd_daemon_vcan_test(test_daemon_requests_vcan ${CMAKE_CURRENT_SOURCE_DIR}/requests_test.sh ${PROJECT_BINARY_DIR}
+                        ${PROJECT_SOURCE_DIR})
 endif()

@@ -11,11 +11,8 @@ build=$1
 src=$2
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; wait 2>/dev/null; [ -n "${LEGD_TEST_KEEP:-}" ] && echo "kept $work" || rm -rf "$work"' EXIT
-fail() { echo "faults_test: FAIL: $*" >&2; exit 1; }
-wait_ready() {
-  for _ in $(seq 200); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.05; done
-  cat "$1" >&2; fail "no '$2' in $1"
-}
+test_name=faults_test
+source "$(dirname "$0")/lib.sh"
 legd_args=(--config "$src/config/legd.yaml" --iface-prefix vcan --development-run --lockstep 500
            --requests "$src/tests/daemon/vcan/stand_up.requests")
 
@@ -24,7 +21,7 @@ silent_sync=2000  # legd-sim counts SYNC ticks; the daemon's loop tick is one le
 "$build/tools/sim_can/legd-sim" --config "$src/config/legd.yaml" --iface-prefix vcan --start lying \
   --silent "5@$silent_sync" >"$work/sim1.out" 2>"$work/sim1.err" &
 sim=$!
-wait_ready "$work/sim1.err" "legd-sim: ready"
+wait_for "$work/sim1.err" "legd-sim: ready"
 lcm-logger --quiet "$work/silent.lcmlog" >/dev/null 2>&1 &
 logger=$!
 sleep 0.5
@@ -53,7 +50,7 @@ bad=$(awk -F, -v t="$damp_tick" 'NR > 1 && $3 >= t { for (j = 4; j <= 15; ++j) i
 "$build/tools/sim_can/legd-sim" --config "$src/config/legd.yaml" --iface-prefix vcan --start lying \
   >"$work/sim2.out" 2>"$work/sim2.err" &
 sim=$!
-wait_ready "$work/sim2.err" "legd-sim: ready"
+wait_for "$work/sim2.err" "legd-sim: ready"
 lcm-logger --quiet "$work/nan.lcmlog" >/dev/null 2>&1 &
 logger=$!
 sleep 0.5

@@ -10,7 +10,8 @@ build=$1
 src=$2
 work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; wait 2>/dev/null; rm -rf "$work"' EXIT
-fail() { echo "replay_test: FAIL: $*" >&2; exit 1; }
+test_name=replay_test
+source "$(dirname "$0")/lib.sh"
 ticks=2700
 # Inside user-mode Linux the guest's rmem_max (about 200 kB) caps the recorder's receive
 # buffer below what a lock-step run fills while the recorder is descheduled; raise it
@@ -20,10 +21,6 @@ if grep -q UML /proc/cpuinfo 2>/dev/null; then
 fi
 ifaces=(vcan0=can0 vcan1=can1 vcan2=can2 vcan3=can3)
 
-wait_ready() {  # file pattern
-  for _ in $(seq 200); do grep -q "$2" "$1" 2>/dev/null && return 0; sleep 0.05; done
-  cat "$1" >&2; fail "no '$2' in $1"
-}
 run_daemon() {  # out-prefix
   "$build/daemon/app/legd" --config "$src/config/legd.yaml" --iface-prefix vcan \
     --plugin "$build/controllers/impedance_qp/libimpedance_qp.so" --development-run \
@@ -38,12 +35,12 @@ commands() {  # the command frames (id 0x080 + node) in order, without timestamp
 "$build/tools/sim_can/legd-sim" --config "$src/config/legd.yaml" --iface-prefix vcan --start lying \
   >"$work/sim.out" 2>"$work/sim.err" &
 sim=$!
-wait_ready "$work/sim.err" "legd-sim: ready"
+wait_for "$work/sim.err" "legd-sim: ready"
 # The recorder runs SCHED_FIFO above the daemon's priority (80): a lock-step daemon hardly
 # sleeps, and a recorder it starves drops frames.
 chrt -f 90 "$build/tools/canlog/legd-can-record" -o "$work/recorded.log" "${ifaces[@]}" 2>"$work/rec1.err" &
 rec=$!
-wait_ready "$work/rec1.err" ready
+wait_for "$work/rec1.err" ready
 run_daemon "$work/run1"
 sleep 0.5
 kill -INT "$rec"; wait "$rec"
@@ -61,7 +58,7 @@ replay=$!
 sleep 1
 chrt -f 90 "$build/tools/canlog/legd-can-record" -o "$work/replayed.log" "${ifaces[@]}" 2>"$work/rec2.err" &
 rec=$!
-wait_ready "$work/rec2.err" ready
+wait_for "$work/rec2.err" ready
 run_daemon "$work/run2"
 sleep 0.5
 kill -INT "$rec"; wait "$rec"
