@@ -29,6 +29,7 @@ namespace {
 
 using namespace legd::lcm_tools;
 namespace ch = legd::msgs::channel;
+constexpr double kResendInterval = 1.0;  // [s] a request without an answer goes out again
 
 /// What came back for one request: its ack and, if asked for, a list sent after it.
 class ParamReplies {
@@ -131,26 +132,39 @@ int run(int argc, char** argv) {
   const auto lcm = open_lcm(url);
   const std::int64_t request_id = fresh_request_id();
   ParamReplies replies(*lcm, request_id, command == "list");
-  if (command == "set") {
-    legd_msgs::param_set_t request{};
-    request.request_id = request_id;
-    request.name = name;
-    request.value = value;
-    request.utime = monotonic_us();  // last, as close to sending as possible
-    publish_or_throw(*lcm, ch::kParamSet, request);
-  } else {
-    legd_msgs::param_get_t request{};
-    request.request_id = request_id;
-    request.name = name;
-    request.utime = monotonic_us();
-    publish_or_throw(*lcm, ch::kParamGet, request);
+  // LCM is UDP: a request (or its answer) can be lost, e.g. when a receiver's socket
+  // buffer overflows under the telemetry stream. Without an answer the request goes out
+  // again every second, same request id, fresh utime (a set of one value is idempotent).
+  auto send = [&] {
+    if (command == "set") {
+      legd_msgs::param_set_t request{};
+      request.request_id = request_id;
+      request.name = name;
+      request.value = value;
+      request.utime = monotonic_us();  // last, as close to sending as possible
+      publish_or_throw(*lcm, ch::kParamSet, request);
+    } else {
+      legd_msgs::param_get_t request{};
+      request.request_id = request_id;
+      request.name = name;
+      request.utime = monotonic_us();
+      publish_or_throw(*lcm, ch::kParamGet, request);
+    }
+  };
+  const double deadline = monotonic_s() + timeout;
+  bool complete = false;
+  int sent = 0;
+  while (!complete && !(replies.ack && !replies.ack->ok) && monotonic_s() < deadline && !stop_requested()) {
+    send();
+    ++sent;
+    complete = handle_until(*lcm, std::min(deadline, monotonic_s() + kResendInterval),
+                            [&] { return replies.complete() || (replies.ack && !replies.ack->ok); });
+    complete = replies.complete();
   }
-
-  const bool complete =
-      handle_until(*lcm, monotonic_s() + timeout, [&] { return replies.complete(); });
   const std::string what = command + (name.empty() ? "" : " " + name);
   if (!complete && !(replies.ack && !replies.ack->ok)) {
     std::string got = replies.ack ? "the ack came but no param_list_t" : "no param_ack_t";
+    got += " (sent " + std::to_string(sent) + " times)";
     if (replies.undecodable > 0) got += ", " + std::to_string(replies.undecodable) + " undecodable";
     std::fprintf(stderr,
                  "legd-tune: no answer to %s (request_id %lld) within %g s: %s. Is legd running "
