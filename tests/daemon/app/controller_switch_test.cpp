@@ -20,6 +20,7 @@
 
 #include "legd/testing/paths.hpp"
 #include "sim_harness.hpp"
+#include "sim_test_util.hpp"
 
 namespace legd {
 namespace {
@@ -28,16 +29,11 @@ using daemon::EventCode;
 using daemon::Request;
 using daemon::State;
 
-const config::Config& cfg() {
-  static const config::Config c = config::load_config(testing::source_path("config/legd.yaml"));
-  return c;
-}
-const std::string kImpedanceQp = LEGD_TEST_IMPEDANCE_QP;
-const std::string kHoldFault = LEGD_TEST_HOLD_FAULT;
-std::string impedance_config() {
-  return testing::source_path("controllers/impedance_qp/impedance_qp.yaml").string();
-}
-int ticks_of(double s) { return static_cast<int>(std::lround(s / 0.0025)); }
+const config::Config& cfg() { return testing::sim_config(); }
+const std::string kImpedanceQp = testing::impedance_qp_plugin();
+const std::string kHoldFault = testing::hold_fault_plugin();
+std::string impedance_config() { return testing::impedance_qp_config(); }
+using testing::ticks_of;
 
 // The default YAML with the torso's z stiffness changed (a tuning someone reloads).
 std::string stiffer_config(double kp_z) {
@@ -168,9 +164,11 @@ TEST(ControllerSwitch, WaitsUntilTheRobotStandsOnFourFeet) {
   std::printf("FIGURE controller_switch.walking.wait_after_last_command %.3f s\n", switched_at * 0.0025);
   for (std::size_t f = 0; f < 4; ++f) EXPECT_EQ(d.core().last_record().status.contact[f], 1u);
   ASSERT_NE(d.core().take_retired(), nullptr);
-  // The new one walks on.
+  // The new one walks on: a fresh gait first squares up the stance it inherits (the
+  // feet of a stopped crawl are off nominal: one cycle, 2.8 s, of steps in place), then
+  // walks at the command.
   const double x0 = d.robot().truth().p_WB.x();
-  for (int k = 0; k < ticks_of(4.0); ++k) {
+  for (int k = 0; k < ticks_of(7.0); ++k) {
     if (k % 20 == 0) {
       ASSERT_TRUE(d.request(Request::kControl, 0.1, 0.0, 0.0, 9000 + k));
     }
@@ -178,7 +176,9 @@ TEST(ControllerSwitch, WaitsUntilTheRobotStandsOnFourFeet) {
     for (const auto& e : d.drain()) FAIL() << "walking after the switch: " << daemon::describe(e);
   }
   EXPECT_EQ(d.core().safety().state(), State::kControl);
-  EXPECT_GT(d.robot().truth().p_WB.x() - x0, 0.15) << "walked on with the new controller";
+  const double walked = d.robot().truth().p_WB.x() - x0;
+  std::printf("FIGURE controller_switch.walking.walked_after_switch %.3f m in 7 s\n", walked);
+  EXPECT_GT(walked, 0.3) << "walked on with the new controller";
 }
 
 TEST(ControllerSwitch, OutsideControlAtTheNextTickThenActivatedByControl) {

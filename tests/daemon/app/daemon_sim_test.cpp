@@ -16,6 +16,7 @@
 #include "legd/testing/alloc_counter.hpp"
 #include "legd/testing/paths.hpp"
 #include "sim_harness.hpp"
+#include "sim_test_util.hpp"
 
 namespace legd {
 namespace {
@@ -24,38 +25,11 @@ using daemon::EventCode;
 using daemon::Request;
 using daemon::State;
 
-// LEGD_TEST_CONFIG in the environment: another legd.yaml (e.g. to try other limits).
-const config::Config& cfg() {
-  static const config::Config c = config::load_config(
-      std::getenv("LEGD_TEST_CONFIG") != nullptr ? std::filesystem::path(std::getenv("LEGD_TEST_CONFIG"))
-                                                 : testing::source_path("config/legd.yaml"));
-  return c;
-}
-
-// LEGD_TEST_IMPEDANCE_QP in the environment runs the tests against another build of it.
-const char* const kImpedanceQp =
-    std::getenv("LEGD_TEST_IMPEDANCE_QP") != nullptr ? std::getenv("LEGD_TEST_IMPEDANCE_QP") : LEGD_TEST_IMPEDANCE_QP;
-constexpr const char* kHoldFault = LEGD_TEST_HOLD_FAULT;
-
-std::string impedance_config() {
-  if (const char* p = std::getenv("LEGD_TEST_IMPEDANCE_QP_CONFIG")) return p;
-  return testing::source_path("controllers/impedance_qp/impedance_qp.yaml").string();
-}
-
-int ticks_of(double s) { return static_cast<int>(std::lround(s / 0.0025)); }
-
-// Runs until `state` (or `max_ticks`); returns the ticks it took, -1 if never (and
-// prints the events on the way, to say why).
-int run_until(testing::DaemonSim& d, State state, int max_ticks) {
-  std::vector<daemon::EventRecord> seen;
-  for (int k = 1; k <= max_ticks; ++k) {
-    d.tick();
-    for (const auto& e : d.drain()) seen.push_back(e);
-    if (d.core().safety().state() == state) return k;
-  }
-  for (const auto& e : seen) std::printf("event at tick %llu: %s\n", static_cast<unsigned long long>(e.tick), daemon::describe(e).c_str());
-  return -1;
-}
+const config::Config& cfg() { return testing::sim_config(); }
+const std::string kImpedanceQp = testing::impedance_qp_plugin();
+const std::string kHoldFault = testing::hold_fault_plugin();
+std::string impedance_config() { return testing::impedance_qp_config(); }
+using testing::ticks_of;
 
 bool has_event(const std::vector<daemon::EventRecord>& ev, EventCode code) {
   for (const auto& e : ev)
@@ -63,15 +37,7 @@ bool has_event(const std::vector<daemon::EventRecord>& ev, EventCode code) {
   return false;
 }
 
-// Stand up from lying: DAMPING, STAND_UP, then CONTROL after the interpolation.
-void stand_up(testing::DaemonSim& d) {
-  for (int k = 0; k < 40; ++k) d.tick();  // the first replies come in
-  ASSERT_TRUE(d.request(Request::kDamping));
-  ASSERT_EQ(run_until(d, State::kDamping, 4), 1);
-  ASSERT_TRUE(d.request(Request::kStandUp));
-  const int n = run_until(d, State::kControl, ticks_of(cfg().daemon.stand_up_duration) + 10);
-  ASSERT_GT(n, 0) << "never reached CONTROL; state " << daemon::state_name(d.core().safety().state());
-}
+void stand_up(testing::DaemonSim& d) { ASSERT_TRUE(d.stand_up()); }
 
 TEST(DaemonSim, StandsUpWalksAndSitsDownWithTheEstimatorInTheLoop) {
   testing::DaemonSim d(cfg(), kImpedanceQp, impedance_config());
@@ -141,7 +107,7 @@ TEST(DaemonSim, StandsUpWalksAndSitsDownWithTheEstimatorInTheLoop) {
     d.drain();
   }
   ASSERT_TRUE(d.request(Request::kSitDown));
-  const int sit = run_until(d, State::kDamping, ticks_of(cfg().daemon.sit_down_duration) + 10);
+  const int sit = d.run_until(State::kDamping, ticks_of(cfg().daemon.sit_down_duration) + 10);
   ASSERT_GT(sit, 0);
   for (int k = 0; k < ticks_of(1.0); ++k) d.tick();
   EXPECT_LT(d.robot().truth().p_WB.z(), lying_z + 0.05) << "back on its belly";
