@@ -245,8 +245,10 @@ TEST(DaemonSim, StopAndGoMidStride) {
     std::printf("FIGURE daemon_sim.stop_and_go.%.2f_%.1f.walked_on %.4f m\n", stop_at, pause, walked_on);
     std::printf("FIGURE daemon_sim.stop_and_go.%.2f_%.1f.speed_at_resume %.4f m/s\n", stop_at, pause,
                 speed_at_resume);
-    std::printf("FIGURE daemon_sim.stop_and_go.%.2f_%.1f.height_range %.4f %.4f m\n", stop_at, pause,
-                min_z - stand_z, max_z - stand_z);
+    std::printf("FIGURE daemon_sim.stop_and_go.%.2f_%.1f.height_below_stand %.4f m\n", stop_at, pause,
+                stand_z - min_z);
+    std::printf("FIGURE daemon_sim.stop_and_go.%.2f_%.1f.height_above_stand %.4f m\n", stop_at, pause,
+                max_z - stand_z);
     EXPECT_LT(max_step, 30.0) << "the validator's torque rate limit per tick";
     EXPECT_GT(min_z, stand_z - 0.04) << "no fall";
     EXPECT_LT(max_z, stand_z + 0.04);
