@@ -31,6 +31,22 @@ class ClosedLoop : public ::testing::Test {
 
   // One control tick (2.5 ms) of simulation with an external world force on the base origin.
   // Feet in `pinned` are held at their anchors; the others move freely.
+  /// One tick of a crawl on pinned feet: a foot touching down is pinned where it is, a
+  /// lifted one released (`pinned` follows the gait's stance). False: the QP failed.
+  bool crawl_tick(const GaitTargets& g, StanceMask& pinned) {
+    for (int f = 0; f < kFeet; ++f) {
+      if (in_stance(g.stance, f) && !in_stance(pinned, f)) {
+        anchor_[static_cast<std::size_t>(f)] = c_.p_foot(f);
+        ticks_since_touchdown_ = 0;
+      }
+    }
+    ++ticks_since_touchdown_;
+    pinned = g.stance;
+    target_ = make_targets(g, c_.p_com() - c_.p_WB());
+    tick(Vec3::Zero(), pinned);
+    return c_.qp_result().status == qp::Status::kOptimal;
+  }
+
   void tick(const Vec3& push, StanceMask pinned = kAllStance) {
     const double dt = 0.0025;
     ASSERT_TRUE(c_.update(q_, v_, target_, dt));
@@ -128,20 +144,11 @@ TEST_F(ClosedLoop, CrawlsForwardOnPinnedStanceFeet) {
     c_.set_state(q_, v_);
     for (int f = 0; f < kFeet; ++f) feet[static_cast<std::size_t>(f)] = c_.p_foot(f);
     const GaitTargets& g = gait.update(i * 0.0025, cmd, feet);
-    // Touch-down: pin the foot where it is; lift-off: release it.
     for (int f = 0; f < kFeet; ++f) {
-      const std::size_t j = static_cast<std::size_t>(f);
-      if (in_stance(g.stance, f) && !in_stance(pinned, f)) {
+      if (in_stance(g.stance, f) && !in_stance(pinned, f))
         max_touchdown = std::max(max_touchdown, (c_.p_foot(f) - gait.swing().p1).norm());
-        anchor_[j] = c_.p_foot(f);
-        ticks_since_touchdown_ = 0;
-      }
     }
-    ++ticks_since_touchdown_;
-    pinned = g.stance;
-    target_ = make_targets(g, c_.p_com() - c_.p_WB());
-    tick(Vec3::Zero(), pinned);
-    failures += c_.qp_result().status == qp::Status::kOptimal ? 0 : 1;
+    failures += crawl_tick(g, pinned) ? 0 : 1;
     height_sq += c_.torso_error()[2] * c_.torso_error()[2];
     ++n;
   }
@@ -206,18 +213,7 @@ TEST_F(ClosedLoop, WalksFromASplayedStanceAfterSquaringUp) {
         EXPECT_LT(std::hypot(d.x(), d.y()), 0.035) << "foot " << f;
       }
     }
-    for (int f = 0; f < kFeet; ++f) {
-      const std::size_t j = static_cast<std::size_t>(f);
-      if (in_stance(g.stance, f) && !in_stance(pinned, f)) {
-        anchor_[j] = c_.p_foot(f);
-        ticks_since_touchdown_ = 0;
-      }
-    }
-    ++ticks_since_touchdown_;
-    pinned = g.stance;
-    target_ = make_targets(g, c_.p_com() - c_.p_WB());
-    tick(Vec3::Zero(), pinned);
-    failures += c_.qp_result().status == qp::Status::kOptimal ? 0 : 1;
+    failures += crawl_tick(g, pinned) ? 0 : 1;
     height_sq += c_.torso_error()[2] * c_.torso_error()[2];
     max_att = std::max(max_att, c_.torso_error().segment<3>(3).norm());
     ++n;
