@@ -156,7 +156,7 @@ std::optional<std::filesystem::path> find_on_path(const std::string& program) {
 /// An empty panel saying why it is empty.
 std::string empty_panel(const std::string& why) {
   return "set label 1 '" + why +
-         "' at graph 0.35,0.5\nplot [0:1][0:1] NaN notitle\nunset label 1\n";
+         "' at graph 0.5,0.5 center noenhanced\nplot [0:1][0:1] NaN notitle\nunset label 1\n";
 }
 
 /// The gnuplot script: four panels over time, one PNG.
@@ -186,7 +186,7 @@ std::string gnuplot_script(const std::filesystem::path& png, const std::filesyst
          "'' using 't_s':'tick_duration_p99_us' with linespoints title 'tick duration p99', "
          "'' using 't_s':'wakeup_latency_max_us' with linespoints title 'wake-up latency max'\n";
   } else {
-    s += empty_panel("no loop_timing_t in the log");
+    s += empty_panel("no loop_timing_t in the log (a --lockstep run has no clock to time)");
   }
   return s + "unset multiplot\n";
 }
