@@ -9,6 +9,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <csignal>
 #include <string>
 
 namespace {
@@ -79,6 +80,22 @@ TEST_F(LegdCtl, WalkRepeatsTheVelocitiesThenStops) {
   }
   // Repeated over the duration, not sent in a burst (loose: the machine is shared).
   EXPECT_GE(modes.back().utime - modes.front().utime, 400'000);
+}
+
+TEST_F(LegdCtl, CtrlCEndsAWalkWithZeroVelocityAndStatus0) {
+  Child c(LEGD_CTL_EXE, {"walk", "--vx", "0.2", "--duration", "60"});
+  ASSERT_GE(received(3).size(), 3U) << "walking";
+  c.send_signal(SIGINT);
+  const ChildResult r = c.finish(std::chrono::seconds(5));
+  EXPECT_FALSE(r.timed_out);
+  EXPECT_EQ(r.status, 0) << r.err;  // a stop, not "LCM receive failed"
+  EXPECT_THAT(r.out, HasSubstr("then zero velocity"));
+  EXPECT_EQ(r.err, "");
+  daemon_->wait_for([&] { return !daemon_->modes().empty() && daemon_->modes().back().vx == 0.0; },
+                    std::chrono::seconds(2));
+  const auto modes = daemon_->modes();
+  EXPECT_EQ(modes.back().vx, 0.0) << "the last command stops the robot";
+  EXPECT_LT(modes.size(), 40U) << "stopped long before the 60 s";
 }
 
 TEST_F(LegdCtl, WaitModeReturnsOnceTheDaemonReportsIt) {

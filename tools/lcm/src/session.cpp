@@ -6,9 +6,12 @@
 #include "legd/lcm_tools/cli.hpp"
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <cmath>
 #include <random>
 #include <stdexcept>
+#include <string>
 
 namespace legd::lcm_tools {
 
@@ -47,7 +50,12 @@ bool handle_until(lcm::LCM& lcm, double deadline_s, const std::function<bool()>&
     if (left_s <= 0.0 || stop_requested()) return false;
     // Short slices, so a stop signal is noticed within 100 ms.
     const int wait_ms = static_cast<int>(std::clamp(std::ceil(left_s * 1e3), 1.0, 100.0));
-    if (lcm.handleTimeout(wait_ms) < 0) throw std::runtime_error("LCM receive failed");
+    if (lcm.handleTimeout(wait_ms) < 0) {
+      // A signal interrupts LCM's select (EINTR): Ctrl-C is a stop, not a failure (it was
+      // reported as one, and legd-ctl walk then ended without its zero-velocity command).
+      if (errno == EINTR || stop_requested()) continue;
+      throw std::runtime_error(std::string("LCM receive failed: ") + std::strerror(errno));
+    }
   }
   return true;
 }

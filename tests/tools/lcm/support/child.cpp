@@ -76,6 +76,10 @@ void Child::collect(int out_fd, int err_fd) {
   }
 }
 
+void Child::send_signal(int signal) {
+  if (pid_ > 0 && !finished_) ::kill(pid_, signal);
+}
+
 ChildResult Child::finish(std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   int status = 0;

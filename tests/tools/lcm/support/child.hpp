@@ -27,6 +27,8 @@ class Child {
   Child(const Child&) = delete;
   Child& operator=(const Child&) = delete;
 
+  /// Sends `signal` (e.g. SIGINT, as Ctrl-C) to the running child.
+  void send_signal(int signal);
   /// Waits for the child to exit, killing it (SIGKILL) after `timeout`.
   ChildResult finish(std::chrono::milliseconds timeout);
 
