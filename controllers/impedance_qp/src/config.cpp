@@ -102,7 +102,7 @@ PluginConfig load_config(const std::string& path) {
   if (root.IsNull()) return c;
   r.only(root, "", {"torso", "swing", "contact", "qp", "compensation", "gait"});
   ControllerSettings& s = c.controller;
-  GaitSettings& g = c.gait;
+  locomotion::GaitSettings& g = c.gait;
   if (const YAML::Node n = root["torso"]) {
     r.only(n, "torso", {"stiffness", "damping", "height"});
     r.opt_vec<6>(n, "stiffness", "torso", s.torso_stiffness, 0.0, 1e5, "[N/m x3, Nm/rad x3]");

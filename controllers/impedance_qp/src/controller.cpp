@@ -10,7 +10,7 @@
 
 namespace legd::impedance_qp {
 
-Targets make_targets(const GaitTargets& g, const Vec3& com_offset) noexcept {
+Targets make_targets(const locomotion::GaitTargets& g, const Vec3& com_offset) noexcept {
   Targets t;
   t.stance = g.stance;
   t.p_WB = Vec3(g.com.x() - com_offset.x(), g.com.y() - com_offset.y(), g.com.z());
@@ -21,7 +21,7 @@ Targets make_targets(const GaitTargets& g, const Vec3& com_offset) noexcept {
   t.foot = g.foot;
   t.foot_vel = g.foot_vel;
   t.foot_acc = g.foot_acc;
-  t.walking = g.phase != GaitPhase::kStand;
+  t.walking = g.phase != locomotion::GaitPhase::kStand;
   return t;
 }
 

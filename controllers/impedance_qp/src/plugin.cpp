@@ -16,13 +16,14 @@
 #include "legd/dynamics/urdf.hpp"
 #include "legd/impedance_qp/config.hpp"
 #include "legd/impedance_qp/controller.hpp"
-#include "legd/impedance_qp/gait.hpp"
+#include "legd/locomotion/gait.hpp"
 
 namespace {
 
 using legd::controller::make_param_desc;
 using legd::controller::Status;
 namespace iq = legd::impedance_qp;
+namespace loco = legd::locomotion;
 
 // Parameter indices.
 enum Param : std::uint32_t {
@@ -56,7 +57,7 @@ class ImpedanceQp {
     iq::ControllerSettings s = cfg.controller;
     for (int i = 0; i < iq::kNj; ++i) s.qp.torque_limit[i] = std::min(s.qp.torque_limit[i], info.torque_limit[i]);
     controller_ = std::make_unique<iq::WholeBodyController>(std::move(model), s);
-    gait_ = iq::CrawlGait(cfg.gait);
+    gait_ = loco::CrawlGait(cfg.gait);
     static constexpr const char* axes[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
     for (int i = 0; i < 6; ++i) {
       const bool lin = i < 3;
@@ -106,13 +107,13 @@ class ImpedanceQp {
     c.set_state(q_, v_);
     std::array<iq::Vec3, iq::kFeet> feet;
     for (int f = 0; f < iq::kFeet; ++f) feet[static_cast<std::size_t>(f)] = c.p_foot(f);
-    iq::GaitCommand cmd;
+    loco::GaitCommand cmd;
     cmd.walk = st.command.mode == LEGD_MODE_WALK;
     cmd.v_x = st.command.v_x;
     cmd.v_y = st.command.v_y;
     cmd.yaw_rate = st.command.yaw_rate;
     cmd.height_offset = st.command.height_offset;
-    const iq::GaitTargets& g = gait_.update(t, cmd, feet);
+    const loco::GaitTargets& g = gait_.update(t, cmd, feet);
 
     const iq::Targets tg = iq::make_targets(g, c.p_com() - c.p_WB());
     if (!c.compute_motion_torque(tg)) return LEGD_STATUS_FAILED;
@@ -164,7 +165,7 @@ class ImpedanceQp {
   Status param_get(std::uint32_t i, double& v) const noexcept {
     if (!controller_ || i >= kParamCount) return LEGD_STATUS_INVALID_ARGUMENT;
     const iq::ControllerSettings& s = controller_->settings();
-    const iq::GaitSettings& g = gait_.settings();
+    const loco::GaitSettings& g = gait_.settings();
     if (i < kTorsoKd0) v = s.torso_stiffness[i - kTorsoKp0];
     else if (i < kSwingKp) v = s.torso_damping[i - kTorsoKd0];
     else if (i == kSwingKp) v = s.swing_stiffness[0];
@@ -182,7 +183,7 @@ class ImpedanceQp {
   Status param_set(std::uint32_t i, double v) noexcept {
     if (!controller_ || i >= kParamCount) return LEGD_STATUS_INVALID_ARGUMENT;
     iq::ControllerSettings& s = controller_->settings();
-    iq::GaitSettings& g = gait_.settings();
+    loco::GaitSettings& g = gait_.settings();
     if (i < kTorsoKd0) s.torso_stiffness[i - kTorsoKp0] = v;
     else if (i < kSwingKp) s.torso_damping[i - kTorsoKd0] = v;
     else if (i == kSwingKp) s.swing_stiffness.setConstant(v);
@@ -222,7 +223,7 @@ class ImpedanceQp {
   }
 
   std::unique_ptr<iq::WholeBodyController> controller_;
-  iq::CrawlGait gait_;
+  loco::CrawlGait gait_;
   Eigen::Matrix<double, 19, 1> q_ = Eigen::Matrix<double, 19, 1>::Zero();
   iq::Vec18 v_ = iq::Vec18::Zero();
   double last_t_ = 0.0;

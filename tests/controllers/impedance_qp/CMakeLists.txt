@@ -1,7 +1,7 @@
 # Tests of controllers/impedance_qp: each block against its definition on the ANYmal model,
 # the planner, zero allocation, and the plugin through the real loader.
 legd_add_test(test_impedance_qp
-  SOURCES projection_test.cpp impedance_test.cpp contact_qp_test.cpp gait_test.cpp
+  SOURCES projection_test.cpp impedance_test.cpp contact_qp_test.cpp
           controller_test.cpp closed_loop_test.cpp plugin_test.cpp
   LIBS legd::impedance_qp_core legd::dynamics_urdf legd::controller_loader legd::test_support)
 target_compile_definitions(test_impedance_qp PRIVATE

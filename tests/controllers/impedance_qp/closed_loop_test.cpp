@@ -14,6 +14,11 @@
 namespace legd::impedance_qp {
 namespace {
 
+using locomotion::CrawlGait;
+using locomotion::GaitCommand;
+using locomotion::GaitSettings;
+using locomotion::GaitTargets;
+
 using test::Vec19;
 
 class ClosedLoop : public ::testing::Test {

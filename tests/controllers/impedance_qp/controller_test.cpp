@@ -12,12 +12,18 @@
 #include <string>
 
 #include "legd/impedance_qp/config.hpp"
-#include "legd/impedance_qp/gait.hpp"
+#include "legd/locomotion/gait.hpp"
 #include "legd/testing/alloc_counter.hpp"
 #include "test_util.hpp"
 
 namespace legd::impedance_qp {
 namespace {
+
+using locomotion::CrawlGait;
+using locomotion::GaitCommand;
+using locomotion::GaitPhase;
+using locomotion::GaitSettings;
+using locomotion::GaitTargets;
 
 using test::Vec19;
 

@@ -5,13 +5,13 @@
 #include <string>
 
 #include "legd/impedance_qp/controller.hpp"
-#include "legd/impedance_qp/gait.hpp"
+#include "legd/locomotion/gait.hpp"
 
 namespace legd::impedance_qp {
 
 struct PluginConfig {
   ControllerSettings controller;
-  GaitSettings gait;
+  locomotion::GaitSettings gait;
 };
 
 /// Reads `path` (empty: all defaults). Unknown keys, wrong types and values out of range

@@ -13,7 +13,7 @@
 #include "legd/dynamics/model.hpp"
 #include "legd/dynamics/whole_body.hpp"
 #include "legd/impedance_qp/contact_qp.hpp"
-#include "legd/impedance_qp/gait.hpp"
+#include "legd/locomotion/gait.hpp"
 #include "legd/impedance_qp/projection.hpp"
 #include "legd/impedance_qp/types.hpp"
 
@@ -65,7 +65,7 @@ struct Targets {
 /// gait's COM target (xy), with com_offset = p_COM - p_WB of this tick taken as constant;
 /// z is the gait's base height; the torso is level with the gait's heading; walking unless
 /// the gait's phase is stand.
-Targets make_targets(const GaitTargets& g, const Vec3& com_offset) noexcept;
+Targets make_targets(const locomotion::GaitTargets& g, const Vec3& com_offset) noexcept;
 
 class WholeBodyController {
  public:

@@ -9,11 +9,13 @@
 
 #include <Eigen/Core>
 
+#include "legd/locomotion/types.hpp"
+
 namespace legd::impedance_qp {
 
 inline constexpr int kNv = 18;        ///< generalized velocities
 inline constexpr int kNj = 12;        ///< actuated joints
-inline constexpr int kFeet = 4;       ///< LF, RF, LH, RH
+using locomotion::kFeet;              ///< LF, RF, LH, RH
 inline constexpr int kMaxK = 12;      ///< constraint rows: 3 per stance foot
 inline constexpr int kRowsPerFoot = 5;  ///< QP rows per foot: unilateral + 4 pyramid edges
 
@@ -35,9 +37,9 @@ using MatK12 = Eigen::Matrix<double, Eigen::Dynamic, kNj, Eigen::ColMajor, kMaxK
 using MatKK = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::ColMajor, kMaxK, kMaxK>;
 using VecK = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxK, 1>;
 
-/// Foot order LF, RF, LH, RH; a stance mask has bit f set when foot f is in contact.
-using StanceMask = unsigned;
-inline constexpr StanceMask kAllStance = 0xFu;
-inline constexpr bool in_stance(StanceMask m, int foot) { return ((m >> foot) & 1u) != 0; }
+/// Stance masks over the feet LF, RF, LH, RH (legd/locomotion/types.hpp).
+using locomotion::in_stance;
+using locomotion::kAllStance;
+using locomotion::StanceMask;
 
 }  // namespace legd::impedance_qp

@@ -1,9 +1,9 @@
-#include "legd/impedance_qp/gait.hpp"
+#include "legd/locomotion/gait.hpp"
 
 #include <algorithm>
 #include <cmath>
 
-namespace legd::impedance_qp {
+namespace legd::locomotion {
 namespace {
 
 // Quintic time scaling sigma(s), zero velocity and acceleration at s = 0 and 1.
@@ -408,4 +408,4 @@ const GaitTargets& CrawlGait::update(double t, const GaitCommand& cmd_in,
   return o;
 }
 
-}  // namespace legd::impedance_qp
+}  // namespace legd::locomotion

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <vector>
 
-#include "legd/impedance_qp/gait.hpp"
+#include "legd/locomotion/gait.hpp"
 
-namespace legd::impedance_qp {
+namespace legd::locomotion {
 namespace {
 
 TEST(SwingTrajectory, StartsAndEndsAtRestAtTheRightPoints) {
@@ -520,4 +520,4 @@ TEST(CrawlGait, AnOddStanceIsSquaredUpInTheFirstCycleThenWalks) {
 }
 
 }  // namespace
-}  // namespace legd::impedance_qp
+}  // namespace legd::locomotion

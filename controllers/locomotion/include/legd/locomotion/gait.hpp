@@ -53,12 +53,12 @@
 //
 // The clock is the tick count: time = tick * tick_period. Real-time safe (update).
 
-#include "legd/impedance_qp/types.hpp"
+#include "legd/locomotion/types.hpp"
 
 #include <array>
 #include <cstdint>
 
-namespace legd::impedance_qp {
+namespace legd::locomotion {
 
 struct GaitSettings {
   double period = 2.8;          ///< [s] one cycle (four swings)
@@ -184,4 +184,4 @@ class CrawlGait {
   GaitTargets out_;
 };
 
-}  // namespace legd::impedance_qp
+}  // namespace legd::locomotion
