@@ -3,7 +3,7 @@
 find_package(mujoco REQUIRED)
 
 legd_add_library(sim STATIC
-  SOURCES src/drive.cpp src/model.cpp src/sim_robot.cpp
+  SOURCES src/drive.cpp src/model.cpp src/model_error.cpp src/sim_robot.cpp
   DEPS mujoco::mujoco Eigen3::Eigen
   PRIVATE_DEPS legd::config)
 

@@ -1,5 +1,6 @@
 // SimRobot behaviour: falling and lying, standing on a joint-impedance hold, IMU
-// readings, push and payload, slopes, noise, determinism, no allocation in step().
+// readings, push and payload, slopes, slip, model error, noise, determinism, no allocation
+// in step().
 
 #include "legd/sim/sim_robot.hpp"
 
@@ -356,6 +357,108 @@ TEST(SimRobot, SlidesOnASlipperySlopeAndNotOnAGrippyOne) {
   const double a = kG * (0.5 - 0.22 * std::cos(30.0 * std::numbers::pi / 180.0));
   EXPECT_GT(slippery.displacement, 0.5 * 0.9 * a * 4.0);
   EXPECT_NEAR((slippery.v3 - slippery.v1) / 2.0, a, 0.05 * a);
+}
+
+// A foot's slip velocity is the sliding of its contact point: none while standing on a
+// grippy floor, the sliding speed while the standing robot slides down an icy slope.
+TEST(SimRobot, SlipVelocityIsTheSlidingOfTheContactPoint) {
+  auto hold_ff = [](const SimRobot& robot) {  // the hold with the static stance torques
+    auto c = hold(400.0, 8.0);
+    const auto ff = robot.stance_feedforward();
+    for (std::size_t j = 0; j < kNumJoints; ++j) c[j].tau_ff = ff[j];
+    return c;
+  };
+  {
+    // Without the feed-forward the springs sag and the feet really do slide outward
+    // (~2 cm/s while settling): that is slip too.
+    SimRobot robot(quiet_config());
+    robot.set_commands(hold_ff(robot));
+    run(robot, 1.0);
+    double worst = 0.0;
+    for (int k = 0; k < 400; ++k) {
+      robot.step(kTick);
+      for (std::size_t f = 0; f < kNumFeet; ++f) {
+        ASSERT_TRUE(robot.truth().foot_contact[f]);
+        worst = std::max(worst, robot.truth().foot_slip_velocity[f].norm());
+      }
+    }
+    EXPECT_LT(worst, 1e-3);  // [m/s] soft contacts creep, but not measurably
+  }
+  SimConfig c = quiet_config();
+  c.model.ground.slope = 30.0 * std::numbers::pi / 180.0;
+  c.model.ground.friction = 0.22;
+  SimRobot robot(c);
+  robot.set_commands(hold_ff(robot));
+  run(robot, 0.3);  // sliding at ~0.9 m/s on four feet (later it chatters)
+  const Eigen::Vector3d n(std::sin(c.model.ground.slope), 0.0, std::cos(c.model.ground.slope));
+  int feet_down = 0;
+  for (std::size_t f = 0; f < kNumFeet; ++f) {
+    if (!robot.truth().foot_contact[f]) continue;
+    ++feet_down;
+    const Eigen::Vector3d& slip = robot.truth().foot_slip_velocity[f];
+    EXPECT_NEAR(slip.dot(n), 0.0, 1e-9);  // tangential
+    // The rigid stance slides as one body: the feet at the base's speed (10 %).
+    EXPECT_GT(robot.truth().v_WB.norm(), 0.5);
+    EXPECT_NEAR(slip.norm(), robot.truth().v_WB.norm(), 0.1 * robot.truth().v_WB.norm());
+  }
+  EXPECT_EQ(feet_down, 4);
+  for (std::size_t f = 0; f < kNumFeet; ++f) {
+    if (!robot.truth().foot_contact[f]) {
+      EXPECT_EQ(robot.truth().foot_slip_velocity[f].norm(), 0.0);
+    }
+  }
+}
+
+// Model error: each body with mass perturbed within its ranges, seeded, and the physics
+// carries the perturbed robot; without model error the model is the URDF's.
+TEST(SimRobot, ModelErrorPerturbsTheBodiesWithinTheRangesSeeded) {
+  SimConfig c = quiet_config();
+  SimRobot nominal(c);
+  EXPECT_TRUE(nominal.model_error().empty());
+  EXPECT_NEAR(nominal.nominal_mass(), 30.422, 1e-3);
+  c.model_error = {0.10, 0.02, 0.10, 5};
+  SimRobot a(c);
+  SimRobot b(c);
+  c.model_error.seed = 6;
+  SimRobot other(c);
+  ASSERT_EQ(a.model_error().size(), 13u);  // base + 12 leg links
+  EXPECT_DOUBLE_EQ(a.nominal_mass(), nominal.nominal_mass());
+  double mass = 0.0, largest_offset = 0.0, smallest_factor = 2.0, largest_factor = 0.0;
+  bool differs = false;
+  for (std::size_t i = 0; i < a.model_error().size(); ++i) {
+    const BodyError& e = a.model_error()[i];
+    const int body = e.body;
+    EXPECT_EQ(e.mass_nominal, nominal.model()->body_mass[body]);
+    EXPECT_EQ(a.model()->body_mass[body], e.mass);
+    EXPECT_EQ(b.model()->body_mass[body], e.mass);  // same seed, same robot
+    differs = differs || other.model()->body_mass[body] != e.mass;
+    EXPECT_LE(std::abs(e.mass / e.mass_nominal - 1.0), 0.10);
+    smallest_factor = std::min(smallest_factor, e.mass / e.mass_nominal);
+    largest_factor = std::max(largest_factor, e.mass / e.mass_nominal);
+    for (int k = 0; k < 3; ++k) {
+      EXPECT_LE(std::abs(e.com_offset[k]), 0.02);
+      largest_offset = std::max(largest_offset, std::abs(e.com_offset[k]));
+      EXPECT_NEAR(a.model()->body_ipos[3 * body + k] - nominal.model()->body_ipos[3 * body + k],
+                  e.com_offset[k], 1e-12);
+      EXPECT_NEAR(a.model()->body_inertia[3 * body + k],
+                  e.inertia_factor * nominal.model()->body_inertia[3 * body + k], 1e-12);
+    }
+    EXPECT_LE(std::abs(e.inertia_factor - 1.0), 0.10);
+    mass += e.mass;
+  }
+  EXPECT_TRUE(differs);
+  // Spread over the range, not stuck at a point (13 uniform draws).
+  EXPECT_LT(smallest_factor, 0.98);
+  EXPECT_GT(largest_factor, 1.02);
+  EXPECT_GT(largest_offset, 0.01);
+  EXPECT_NEAR(a.truth().mass, mass, 1e-9);
+  EXPECT_GT(std::abs(a.truth().mass - a.nominal_mass()), 1e-3);
+  // Standing on the hold, the ground carries the perturbed weight.
+  a.set_commands(hold());
+  run(a, 2.0);
+  EXPECT_NEAR(mean_vertical_force(a, 0.5), mass * kG, 0.01 * mass * kG);
+  c.model_error = {0.95, 0.0, 0.0, 1};
+  EXPECT_THROW(SimRobot bad(c), std::invalid_argument);
 }
 
 TEST(SimRobot, NoiseHasTheConfiguredSpreadAndQuantisation) {

@@ -65,6 +65,9 @@ SimRobot::SimRobot(const SimConfig& config)
   }
   data_.reset(mj_makeData(m));
   if (!data_.get()) throw std::runtime_error("legd::sim: mj_makeData failed");
+  for (int b = 1; b < m->nbody; ++b) nominal_mass_ += m->body_mass[b];
+  model_error_ = apply_model_error(m, data_.get(), config.model_error);
+  jacp_.assign(3 * static_cast<std::size_t>(m->nv), 0.0);
 
   const GroundParams& g = config.model.ground;
   const Eigen::Vector3d axis = g.slope_axis.normalized();
@@ -244,6 +247,19 @@ void SimRobot::step(double duration) {
   sample();
 }
 
+Eigen::Vector3d SimRobot::slip_velocity(const mjContact& con, int body) {
+  const mjModel* m = model_.get();
+  const mjData* d = data_.get();
+  // Velocity of the body's material point at the contact position (the ground is still),
+  // less its component along the contact normal (the frame's first row).
+  mj_jac(m, d, jacp_.data(), nullptr, con.pos, body);
+  Eigen::Vector3d v = Eigen::Vector3d::Zero();
+  for (int r = 0; r < 3; ++r)
+    for (int k = 0; k < m->nv; ++k) v[r] += jacp_[static_cast<std::size_t>(r * m->nv + k)] * d->qvel[k];
+  const Eigen::Vector3d n(con.frame[0], con.frame[1], con.frame[2]);
+  return v - v.dot(n) * n;
+}
+
 void SimRobot::sample() {
   const mjModel* m = model_.get();
   const mjData* d = data_.get();
@@ -274,6 +290,7 @@ void SimRobot::sample() {
     t.p_WF[f] = Eigen::Vector3d(d->xpos[3 * body], d->xpos[3 * body + 1], d->xpos[3 * body + 2]);
     t.f_WF[f].setZero();
     t.foot_contact[f] = false;
+    t.foot_slip_velocity[f].setZero();
   }
   t.f_W_base.setZero();
   t.base_contact = false;
@@ -295,6 +312,7 @@ void SimRobot::sample() {
         if (geom == index_.foot_geom[f]) {
           t.f_WF[f] += f_on;
           t.foot_contact[f] = true;
+          t.foot_slip_velocity[f] = slip_velocity(con, index_.foot_body[f]);
         }
       }
       if (geom == index_.base_geom) {

@@ -71,6 +71,10 @@ struct Truth {
   /// [N] force of the ground on each foot, in W (sum over the foot's contacts).
   std::array<Eigen::Vector3d, kNumFeet> f_WF{};
   std::array<bool, kNumFeet> foot_contact{};
+  /// [m/s] slip velocity of each foot in contact, in W: the velocity of the foot sphere's
+  /// material point at the contact, tangential to the ground (zero without contact). A
+  /// foot that rolls without sliding has none, though its frame origin moves.
+  std::array<Eigen::Vector3d, kNumFeet> foot_slip_velocity{};
   Eigen::Vector3d f_W_base = Eigen::Vector3d::Zero();  ///< [N] ground force on the base box
   bool base_contact = false;
   Eigen::Vector3d f_W_legs = Eigen::Vector3d::Zero();  ///< [N] on thigh and shank capsules

@@ -17,12 +17,14 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
+#include <vector>
 
 #include <Eigen/Core>
 #include <mujoco/mujoco.h>
 
 #include "legd/sim/drive.hpp"
 #include "legd/sim/model.hpp"
+#include "legd/sim/model_error.hpp"
 #include "legd/sim/random.hpp"
 #include "legd/sim/sensors.hpp"
 
@@ -37,6 +39,9 @@ struct SimConfig {
   std::array<DriveParams, kNumJoints> drives{};  ///< per joint, legd's joint order
   SensorParams sensors;
   std::uint64_t seed = 1;  ///< seeds every noise source
+  /// Inertial parameters of the simulated robot perturbed (seeded by model_error.seed,
+  /// not by `seed`); none by default. Controllers keep the nominal URDF.
+  ModelError model_error;
 };
 
 /// A SimConfig for the robot of a daemon configuration: its URDF, joint order and
@@ -115,6 +120,11 @@ class SimRobot {
   /// simulator knows the payload; a controller must not). Allocates (not real-time safe).
   std::array<double, kNumJoints> stance_feedforward() const;
 
+  /// [kg] total mass of the robot as built from the URDF, before model error and payload.
+  double nominal_mass() const { return nominal_mass_; }
+  /// What the model error did, per perturbed body (empty without model error).
+  const std::vector<BodyError>& model_error() const { return model_error_; }
+
   const SeaDrive& drive(std::size_t joint) const { return drives_[joint]; }
   const ModelIndex& index() const { return index_; }
   /// The MuJoCo model and data, for inspection (tests, viewers). Do not step them.
@@ -124,6 +134,7 @@ class SimRobot {
  private:
   void physics_step();
   void sample();
+  Eigen::Vector3d slip_velocity(const mjContact& contact, int body);
   InitialState aligned_state(const std::array<double, kNumJoints>& q, double height) const;
 
   SimConfig config_;
@@ -140,6 +151,9 @@ class SimRobot {
   Eigen::Vector3d gyro_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_ = Eigen::Vector3d::Zero();
   Eigen::Vector4d quat_ground_{1.0, 0.0, 0.0, 0.0};  // ground plane -> world
+  std::vector<BodyError> model_error_;
+  double nominal_mass_ = 0.0;
+  std::vector<mjtNum> jacp_;  // 3 x nv, the contact points' Jacobian (slip velocity)
   double standing_height_ = 0.0;
   double lying_height_ = 0.0;
   std::int64_t steps_ = 0;        // physics steps since reset
