@@ -60,33 +60,7 @@ legd_robot_info robot_info_from(const config::Config& config) {
 
 estimator::EstimatorParams estimator_params_from(const config::Config& config,
                                                  const dynamics::Model& model) {
-  estimator::EstimatorParams p;
-  const auto get = [&](const char* key, double& field) {
-    if (auto it = config.estimator.values.find(key); it != config.estimator.values.end()) field = it->second;
-  };
-  get("accel_noise_density", p.accel_noise_density);
-  get("base_position_random_walk", p.base_position_random_walk);
-  get("foot_stance_random_walk", p.foot_stance_random_walk);
-  get("foot_swing_random_walk", p.foot_swing_random_walk);
-  get("kinematic_position_std", p.kinematic_position_std);
-  get("kinematic_velocity_std", p.kinematic_velocity_std);
-  get("foot_height_std", p.foot_height_std);
-  get("foot_height_in_stance", p.foot_height_in_stance);
-  get("stance_threshold", p.stance_threshold);
-  get("stance_noise_exponent", p.stance_noise_exponent);
-  get("max_velocity_std", p.max_velocity_std);
-  get("initial_velocity_std", p.initial_velocity_std);
-  if (auto it = config.estimator.values.find("use_foot_height"); it != config.estimator.values.end())
-    p.use_foot_height = it->second != 0.0;
-  // The IMU's mounting is the URDF's imu_link frame on the base.
-  const int imu = model.frame_id("imu_link");
-  const dynamics::Frame& f = model.frames[static_cast<std::size_t>(imu)];
-  if (f.body != 0) throw std::invalid_argument("imu_link must be fixed to the base link");
-  p.R_BI = f.R_BF;
-  p.p_BI = f.p_BF;
-  p.max_dt = 0.25;  // a run of skipped periods is still one prediction, not a rejection
-  estimator::validate(p);
-  return p;
+  return estimator::params_from(config.estimator.values, model);
 }
 
 DaemonCore::DaemonCore(const config::Config& config, drivers::RobotInterface& robot,
@@ -96,7 +70,6 @@ DaemonCore::DaemonCore(const config::Config& config, drivers::RobotInterface& ro
       period_s_(static_cast<double>(config.loop.period().count()) * 1e-9),
       robot_(robot),
       estimator_(model, estimator_params_from(config, model)),
-      detector_(model),
       safety_(safety_config(config), &events_),
       validator_(make_validator_limits(config)),
       hold_(ticks_of(config.daemon.command_timeout, period_s_)),
@@ -305,26 +278,10 @@ void DaemonCore::run_estimator(std::uint64_t tick) noexcept {
     ++totals_.estimator_rejected;
     return;  // nothing new to fuse; the estimate stays (and ages)
   }
-  // Contact: in CONTROL the controller's plan of the previous tick (its gait knows which
-  // foot swings; a lightly loaded stance foot of a three-legged stance is still planted,
-  // which a force threshold does not see); outside CONTROL the detector, from the joint
-  // torques (lying, standing up, sitting down: feet come and go with the load).
-  const Eigen::Vector4d quat_WB = estimator_.initialized() ? estimator_.output().quat_WB : est_in_.quat_WI;
-  detector_.update(est_in_.q, tau12_, quat_WB);
-  int stance_feet = 0;
-  for (std::size_t f = 0; f < estimator::kNumLegs; ++f) {
-    const double p = have_plan_ ? (planned_stance_[f] != 0 ? 1.0 : 0.0) : detector_.stance_probability()[f];
-    est_in_.stance[f] = p;
-    stance_feet += p >= 0.5 ? 1 : 0;
-  }
-  // Start (or restart) only with the robot on at least three feet, so that the height
-  // comes from feet on the ground, not from a body lying on its belly.
-  if (!estimator_started_ && stance_feet < 3) return;
-  est_in_.dt = estimator_started_ ? static_cast<double>(tick - last_estimator_tick_) * period_s_ : period_s_;
-  if (estimator_.update(est_in_)) {
-    estimator_started_ = true;
-    last_estimator_tick_ = tick;
-  } else {
+  // Contact: in CONTROL the controller's plan of the previous tick, outside CONTROL the
+  // detector (lying, standing up, sitting down: feet come and go with the load).
+  if (estimator_.update(est_in_, tau12_, have_plan_ ? planned_stance_.data() : nullptr, tick, period_s_) ==
+      estimator::HostEstimator::Result::kRefused) {
     ++totals_.estimator_rejected;
   }
 }
@@ -348,17 +305,9 @@ void DaemonCore::fill_plugin_state(std::uint64_t tick) noexcept {
   st.imu.age_ticks = s.imu.age_ticks;
   st.imu.valid = s.imu.age_ticks != drivers::kNeverReceived ? 1 : 0;
 
-  const estimator::EstimatorOutput& e = estimator_.output();
-  st.base.valid = (estimator_started_ && e.valid) ? 1 : 0;
-  for (int i = 0; i < 3; ++i) {
-    st.base.p_WB[i] = e.p_WB[i];
-    st.base.v_WB[i] = e.v_WB[i];
-    st.base.omega_B[i] = e.omega_B[i];
-  }
-  for (int i = 0; i < 4; ++i) st.base.q_WB[i] = e.quat_WB[i];
-  st.contact.measured_valid = estimator_started_ ? 1 : 0;
-  for (std::size_t f = 0; f < LEGD_NUM_FEET; ++f) st.contact.measured[f] = detector_.contact()[f] ? 1 : 0;
+  estimator_.fill(st.base, st.contact);
   st.contact.schedule_valid = 0;
+  const estimator::EstimatorOutput& e = estimator_.estimator().output();
 
   const VelocityCommand v = hold_.get(tick);
   st.command.v_x = v.vx;
@@ -524,8 +473,7 @@ void DaemonCore::end_tick(const LoopTick& t, std::uint32_t consecutive_overruns)
   safety_.begin_tick(tick, {q_.data(), joints_}, fs.faults, fs.joint, fs.detail);
   apply_requests(tick);
   if (safety_.state() == State::kStandUp && before != State::kStandUp) {
-    estimator_.reset();  // a fresh start from the feet, not from lying
-    estimator_started_ = false;
+    estimator_.restart();  // a fresh start from the feet, not from lying
   }
   if (safety_.state() != State::kControl) have_plan_ = false;
   run_estimator(tick);

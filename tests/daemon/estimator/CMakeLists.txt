@@ -8,3 +8,6 @@ if(TARGET legd::sim)
                 LIBS legd::estimator legd::dynamics_urdf legd::sim legd::test_support Eigen3::Eigen
                 LABELS estimator sim)
 endif()
+legd_add_test(test_host_estimator SOURCES host_estimator_test.cpp
+              LIBS legd::estimator legd::dynamics_urdf legd::test_support Eigen3::Eigen
+              LABELS estimator)

@@ -42,8 +42,7 @@
 #include "legd/daemon/validator.hpp"
 #include "legd/drivers/robot_interface.hpp"
 #include "legd/dynamics/model.hpp"
-#include "legd/estimator/contact_detector.hpp"
-#include "legd/estimator/state_estimator.hpp"
+#include "legd/estimator/host_estimator.hpp"
 
 namespace legd::config {
 struct Config;
@@ -157,7 +156,7 @@ class DaemonCore {
   // ---- inspection (RT thread, or after it stopped) ----
   [[nodiscard]] const SafetyMachine& safety() const noexcept { return safety_; }
   [[nodiscard]] const RunTotals& totals() const noexcept { return totals_; }
-  [[nodiscard]] const estimator::StateEstimator& estimator() const noexcept { return estimator_; }
+  [[nodiscard]] const estimator::StateEstimator& estimator() const noexcept { return estimator_.estimator(); }
   [[nodiscard]] const TelemetryRecord& last_record() const noexcept { return record_; }
   [[nodiscard]] const legd_robot_state& plugin_input() const noexcept { return plugin_state_; }
 
@@ -178,8 +177,7 @@ class DaemonCore {
   const std::uint32_t joints_;
   const double period_s_;
   drivers::RobotInterface& robot_;
-  estimator::StateEstimator estimator_;
-  estimator::ContactDetector detector_;
+  estimator::HostEstimator estimator_;  // with the contact detector and the start rule
   EventRing events_;
   SafetyMachine safety_;
   OutputValidator validator_;
@@ -211,8 +209,6 @@ class DaemonCore {
   std::array<std::uint16_t, LEGD_MAX_JOINTS> status_{};
   estimator::EstimatorInput est_in_;
   estimator::Vector12d tau12_ = estimator::Vector12d::Zero();
-  std::uint64_t last_estimator_tick_ = 0;
-  bool estimator_started_ = false;
   std::array<std::uint8_t, LEGD_NUM_FEET> planned_stance_{1, 1, 1, 1};
   bool have_plan_ = false;
   legd_robot_state plugin_state_{};
