@@ -139,19 +139,36 @@ TEST(Metrics, HeadingDriftAgainstTheCommandedYaw) {
   EXPECT_EQ(rate.unit, "deg/min");
 }
 
-TEST(Metrics, SlipCountsOnlyFeetInContact) {
+TEST(Metrics, SlipIsTheSlideOfEachContactInContactOnly) {
   auto s = walk(400, 0.0, 0.0, 0.0);  // 1 s
-  for (auto& x : s) {
+  const double t = 1.0 - kDt;          // 399 intervals
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    Sample& x = s[k];
     x.touch = {1, 1, 0, 1};
-    x.slip_speed = {0.01, 0.0, 0.5, 0.002};  // LH's number is ignored: it is in the air
+    // LF slides steadily along x; RF creeps back and forth along y (10 Hz, net ~0); LH
+    // "slides" in the air (ignored); RH slides along y, but lifts off for the middle
+    // 100 ticks: two contacts.
+    x.slip[0] = Eigen::Vector3d(0.01, 0.0, 0.0);
+    x.slip[1] = Eigen::Vector3d(0.0, 0.02 * std::cos(2 * std::numbers::pi * 10.0 * x.t), 0.0);
+    x.slip[2] = Eigen::Vector3d(0.5, 0.0, 0.0);
+    x.slip[3] = Eigen::Vector3d(0.0, -0.004, 0.0);
+    if (k >= 150 && k < 250) x.touch[3] = 0;
   }
-  const double t = 1.0 - kDt;  // 399 intervals
-  EXPECT_NEAR(compute(metric("slip"), s, ctx(1.0)).value, 1e3 * 0.012 * t, 1e-9);
-  auto lf = metric("slip");
-  lf.foot = 0;
-  EXPECT_NEAR(compute(lf, s, ctx(1.0)).value, 1e3 * 0.01 * t, 1e-9);
+  auto foot = [&](const char* kind, int f) {
+    auto m = metric(kind);
+    m.foot = f;
+    return compute(m, s, ctx(1.0)).value;
+  };
+  EXPECT_NEAR(foot("slip", 0), 1e3 * 0.01 * t, 1e-9);
+  EXPECT_NEAR(foot("slip_path", 0), 1e3 * 0.01 * t, 1e-9);
+  EXPECT_LT(foot("slip", 1), 0.5);                             // the creep's net is ~0
+  EXPECT_NEAR(foot("slip_path", 1), 1e3 * 0.02 * 2 / std::numbers::pi * t, 0.3);  // mean |cos| = 2/pi
+  EXPECT_EQ(foot("slip", 2), 0.0);                             // in the air
+  EXPECT_NEAR(foot("slip", 3), 1e3 * 0.004 * (t - 100 * kDt), 1e-9);  // 299 intervals in contact
+  EXPECT_NEAR(compute(metric("slip"), s, ctx(1.0)).value,
+              foot("slip", 0) + foot("slip", 1) + foot("slip", 3), 1e-9);
   s.back().fallen = kFallLegs;  // fallen ticks do not count
-  EXPECT_NEAR(compute(lf, s, ctx(1.0)).value, 1e3 * 0.01 * (t - kDt), 1e-9);
+  EXPECT_NEAR(foot("slip", 0), 1e3 * 0.01 * (t - kDt), 1e-9);
 }
 
 TEST(Metrics, StatisticsOfSignals) {
@@ -191,6 +208,20 @@ TEST(Metrics, StatisticsOfSignals) {
   EXPECT_NEAR(compute(kz, s, with).value, 0.2, 1e-12);
   // A window without samples is an error of the scenario.
   EXPECT_EQ(compute(metric("fall", 5.0, 6.0), s, ctx(1.0)).state, Figure::State::kError);
+}
+
+TEST(Metrics, StanceLostIsTheShareOfPlannedStanceOffTheGround) {
+  auto s = walk(100, 0.0, 0.0, 0.0);
+  for (std::size_t k = 0; k < s.size(); ++k) {
+    s[k].planned = {1, 1, 0, 1};                  // LH swings
+    s[k].touch = {1, k < 30 ? std::uint8_t{0} : std::uint8_t{1}, 1, 1};  // RF off for 30 ticks
+  }
+  EXPECT_NEAR(compute(metric("stance_lost"), s, ctx(1.0)).value, 100.0 * 30.0 / 300.0, 1e-9);
+  auto rf = metric("stance_lost");
+  rf.foot = 1;
+  EXPECT_NEAR(compute(rf, s, ctx(1.0)).value, 30.0, 1e-9);
+  for (auto& x : s) x.planned = {0, 0, 0, 0};
+  EXPECT_EQ(compute(metric("stance_lost"), s, ctx(1.0)).state, Figure::State::kNotApplicable);
 }
 
 TEST(Metrics, QpFailuresCountFailedSolvesOfAnActiveController) {
@@ -242,20 +273,30 @@ TEST(Criteria, VerdictLinesAndTargetsFromOtherMetrics) {
   figs[1].figure.value = -95.0;
   sc.criteria.pop_back();
   EXPECT_TRUE(judge(sc, figs).pass);
+  // A full-only criterion is not judged in a short run.
+  sc.criteria[0].full_only = true;
+  figs[0].figure.value = 0.5;
+  EXPECT_FALSE(judge(sc, figs).pass);
+  const Verdict brief = judge(sc, figs, true);
+  EXPECT_TRUE(brief.pass);
+  EXPECT_EQ(brief.notes.front(), "a: its criterion is judged in the full run only");
 }
 
 TEST(Diagnosis, TheStoryOfAFallInTimeOrder) {
   auto s = walk(800, 0.1, 0.0, 0.1);  // 2 s
   for (auto& x : s) x.planned = x.touch = {1, 1, 1, 1};
   for (std::size_t k = 399; k < 800; ++k) s[k].touch[3] = 0;  // RH off from 1.0 s
-  s[499].e_p[2] = 0.035;
+  s[299].e_p[2] = 0.035;   // the rise before the trouble
+  s[650].e_p[2] = -0.300;  // the collapse, not reported
   for (std::size_t k = 599; k < 800; ++k) s[k].qp_status = LEGD_QP_INFEASIBLE;
   s[699].fallen = kFallBase | kFallLegs;
   s[699].planned = {1, 1, 0, 1};
+  for (std::size_t k = 199; k < 240; ++k) s[k].push = Eigen::Vector3d(0, 60, 0);
   EXPECT_EQ(diagnose(s),
-            "planned-stance RH off the ground from 1.000 s; e_z peaked +35.0 mm at 1.250 s; QP/update failed first at "
-            "1.500 s (qp_status 1, update 0); fell at 1.750 s (base and thigh/shank on the ground; planned stance LF "
-            "RF RH)");
+            "pushed (0, 60, 0) N from 0.500 to 0.600 s; e_z +35.0 mm at 0.750 s (largest in the second before); "
+            "planned-stance RH off the ground from 1.000 s; "
+            "QP/update failed first at 1.500 s (qp_status 1, update 0); fell at 1.750 s (base and thigh/shank on the "
+            "ground; planned stance LF RF RH)");
   EXPECT_EQ(diagnose(walk(10, 0.1, 0.0, 0.1)), "");
 }
 

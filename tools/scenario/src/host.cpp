@@ -159,6 +159,7 @@ RunResult run(const Scenario& sc, const RunOptions& opt) {
   const auto ticks = static_cast<std::uint64_t>(std::llround(duration / kPeriod));
   result.samples.reserve(ticks);
   result.context.end = duration;
+  result.context.short_run = opt.short_run;
   result.context.stopped_at = duration;
   for (std::uint64_t k = 0; k < ticks; ++k) {
     const double t = static_cast<double>(k) * kPeriod;  // the state below is the state at t
@@ -298,7 +299,8 @@ RunResult run(const Scenario& sc, const RunOptions& opt) {
       x.planned[f] = active ? o.status.contact[f] : 1;
       x.touch[f] = a.foot_contact[f] ? 1 : 0;
       x.measured[f] = st.contact.measured[f];
-      x.slip_speed[f] = a.foot_slip_velocity[f].norm();
+      x.slip[f] = a.foot_slip_velocity[f];
+      x.p_foot[f] = a.p_WF[f];
     }
     x.walk = walk ? 1 : 0;
     x.cmd_vx = sent.vx;

@@ -89,6 +89,8 @@ constexpr Kind kKinds[] = {
     {"heading_drift", Needs::kNothing},
     {"heading_drift_rate", Needs::kNothing},
     {"slip", Needs::kFootOptional},
+    {"slip_path", Needs::kFootOptional},
+    {"stance_lost", Needs::kFootOptional},
     {"fall", Needs::kNothing},
     {"fall_time", Needs::kNothing},
     {"qp_failures", Needs::kNothing},
@@ -264,16 +266,44 @@ Figure compute(const Metric& m, std::span<const Sample> samples, const RunContex
     const double drift = kDeg * std::abs((b.yaw - a.yaw) - (b.yaw_cmd - a.yaw_cmd));
     return k == "heading_drift" ? value(drift, "deg") : value(drift / (span / 60.0), "deg/min");
   }
-  if (k == "slip") {
+  if (k == "slip" || k == "slip_path") {
+    // Per foot and contact (a run of ticks in true contact, not fallen): the slide of its
+    // contact point, the integral of the slip velocity. slip sums the net slide of each
+    // contact (where the foot left the ground relative to where it landed, rolling
+    // excluded); slip_path the path length (with the soft contacts' back-and-forth creep).
     double total = 0.0;
-    for (std::size_t i = 1; i < w.size(); ++i) {
-      if (w[i].fallen) continue;
-      for (int f = 0; f < kNumFeet; ++f) {
-        if ((m.foot < 0 || m.foot == f) && w[i].touch[static_cast<std::size_t>(f)])
-          total += w[i].slip_speed[static_cast<std::size_t>(f)] * (w[i].t - w[i - 1].t);
+    for (int f = 0; f < kNumFeet; ++f) {
+      if (m.foot >= 0 && m.foot != f) continue;
+      const auto i = static_cast<std::size_t>(f);
+      Eigen::Vector2d slide = Eigen::Vector2d::Zero();
+      for (std::size_t j = 1; j < w.size(); ++j) {
+        const bool in_contact = w[j].touch[i] && !w[j].fallen;
+        if (in_contact) {
+          const Eigen::Vector2d d = w[j].slip[i].head<2>() * (w[j].t - w[j - 1].t);
+          if (k == "slip_path") total += d.norm();
+          slide += d;
+        }
+        if (!in_contact || j + 1 == w.size()) {
+          total += k == "slip" ? slide.norm() : 0.0;
+          slide.setZero();
+        }
       }
     }
     return value(1e3 * total, "mm");
+  }
+  if (k == "stance_lost") {
+    // The share of planned-stance foot-ticks in which the foot does not touch the ground.
+    double planned = 0.0, lost = 0.0;
+    for (const Sample& s : w) {
+      if (s.fallen || s.update_status < 0) continue;
+      for (std::size_t f = 0; f < kNumFeet; ++f) {
+        if ((m.foot >= 0 && static_cast<std::size_t>(m.foot) != f) || !s.planned[f]) continue;
+        planned += 1.0;
+        lost += s.touch[f] ? 0.0 : 1.0;
+      }
+    }
+    if (planned == 0.0) return not_applicable("no planned stance (the plugin reports no contacts)");
+    return value(100.0 * lost / planned, "%");
   }
   if (k == "fall") {
     for (const Sample& s : w)
@@ -307,7 +337,7 @@ Figure compute(const Metric& m, std::span<const Sample> samples, const RunContex
   return error("metric kind '" + m.kind + "' is not computed (a bug)");
 }
 
-Verdict judge(const Scenario& s, std::span<const NamedFigure> figures) {
+Verdict judge(const Scenario& s, std::span<const NamedFigure> figures, bool short_run) {
   Verdict v;
   auto find = [&](const std::string& name) -> const Figure* {
     for (const auto& f : figures)
@@ -319,6 +349,10 @@ Verdict judge(const Scenario& s, std::span<const NamedFigure> figures) {
     v.failures.push_back(std::move(text));
   };
   for (const Criterion& c : s.criteria) {
+    if (c.full_only && short_run) {
+      v.notes.push_back(c.metric + ": its criterion is judged in the full run only");
+      continue;
+    }
     const Figure* f = find(c.metric);
     if (f == nullptr) {
       fail(c.metric + ": not computed");
@@ -390,17 +424,34 @@ std::string diagnose(std::span<const Sample> samples) {
       }
     }
   }
+  // The pushes before the fall (or the end).
+  for (std::size_t k = 0; k < end; ++k) {
+    if (samples[k].push.isZero() || (k > 0 && samples[k - 1].push == samples[k].push)) continue;
+    std::size_t last = k;
+    while (last + 1 < samples.size() && samples[last + 1].push == samples[k].push) ++last;
+    const Eigen::Vector3d& f = samples[k].push;
+    parts.emplace_back(samples[k].t - 2e-9, "pushed (" + fmt(f.x(), "%g") + ", " + fmt(f.y(), "%g") + ", " +
+                                                fmt(f.z(), "%g") + ") N from " + fmt(samples[k].t, "%.3f") + " to " +
+                                                fmt(samples[last].t, "%.3f") + " s");
+  }
   if (fall < samples.size()) {
     const Sample& s = samples[fall];
-    double peak = 0.0, peak_t = s.t;
-    for (std::size_t k = fall + 1; k-- > 0;) {
-      if (samples[k].t < s.t - 1.0) break;
+    // The torso height error in the second before the first trouble (a failed QP, a
+    // stance foot off the ground, the fall): the rise of issue 11's pattern, not the
+    // collapse that follows.
+    double trouble = s.t;
+    for (const auto& [t, what] : parts)
+      if (what.rfind("pushed", 0) != 0) trouble = std::min(trouble, t);
+    double peak = 0.0, peak_t = trouble;
+    for (std::size_t k = 0; k <= fall; ++k) {
+      if (samples[k].t < trouble - 1.0 || samples[k].t > trouble + 1e-9) continue;
       if (std::abs(samples[k].e_p[2]) > std::abs(peak)) {
         peak = samples[k].e_p[2];
         peak_t = samples[k].t;
       }
     }
-    parts.emplace_back(peak_t, "e_z peaked " + fmt(1e3 * peak, "%+.1f") + " mm at " + fmt(peak_t, "%.3f") + " s");
+    parts.emplace_back(peak_t - 1e-9, "e_z " + fmt(1e3 * peak, "%+.1f") + " mm at " + fmt(peak_t, "%.3f") +
+                                          " s (largest in the second before)");
     std::string cause;
     if (s.fallen & kFallBase) cause += "base";
     if (s.fallen & kFallLegs) cause += std::string(cause.empty() ? "" : " and ") + "thigh/shank";

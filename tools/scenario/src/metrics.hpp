@@ -39,7 +39,9 @@ struct Sample {
   std::uint32_t qp_iterations = 0;
   std::uint64_t qp_active = 0;                                 ///< status.active_set[0]
   std::array<std::uint8_t, 4> planned{}, touch{}, measured{};  ///< plan, true, detector
-  std::array<double, 4> slip_speed{};                          ///< [m/s] true slip of each foot in contact
+  /// [m/s] true slip velocity of each foot in contact (sim::Truth::foot_slip_velocity), W
+  std::array<Eigen::Vector3d, 4> slip{};
+  std::array<Eigen::Vector3d, 4> p_foot{};                     ///< [m] true foot frame origins, world
   int walk = 0;
   double cmd_vx = 0.0, cmd_vy = 0.0, cmd_yaw = 0.0;  ///< as sent (after the envelope clamp)
   int compensation = 0;                              ///< as the plugin reports it
@@ -57,6 +59,7 @@ struct RunContext {
   std::string plugin;          ///< its name, for messages
   double end = 0.0;            ///< [s] the planned end of the run
   double stopped_at = 0.0;     ///< [s] where it really ended (< end: stopped on a fall)
+  bool short_run = false;      ///< --short: criteria marked full_only are not judged
 };
 
 /// A computed metric.
@@ -98,7 +101,7 @@ struct Verdict {
   std::vector<std::string> failures;
   std::vector<std::string> notes;
 };
-Verdict judge(const Scenario& s, std::span<const NamedFigure> figures);
+Verdict judge(const Scenario& s, std::span<const NamedFigure> figures, bool short_run = false);
 
 /// The run's story where it went wrong, in time order: the first QP failure, the first
 /// planned-stance foot off the ground for 25 ms or more, the peak torso height error in

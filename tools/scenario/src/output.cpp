@@ -16,6 +16,7 @@ struct Column {
   double plot_scale;
   std::string_view plot_unit;
   std::function<double(const Sample&)> get;
+  bool plot_log = false;  // plotted on a log scale (values spanning decades: the QP cost)
 };
 
 const std::vector<Column>& columns() {
@@ -49,6 +50,7 @@ const std::vector<Column>& columns() {
     add("qp_status", "", "%.0f", 1, "", [](const Sample& s) { return s.qp_status; });
     add("update_status", "", "%.0f", 1, "", [](const Sample& s) { return s.update_status; });
     add("qp_cost", "", "%.6e", 1, "", [](const Sample& s) { return s.qp_cost; });
+    v.back().plot_log = true;
     add("qp_iterations", "", "%.0f", 1, "", [](const Sample& s) { return s.qp_iterations; });
     for (std::size_t f = 0; f < 4; ++f) {
       static const char* plan[4] = {"plan_LF", "plan_RF", "plan_LH", "plan_RH"};
@@ -58,7 +60,15 @@ const std::vector<Column>& columns() {
       add(plan[f], "", "%.0f", 1, "", [f](const Sample& s) { return s.planned[f]; });
       add(touch[f], "", "%.0f", 1, "", [f](const Sample& s) { return s.touch[f]; });
       add(meas[f], "", "%.0f", 1, "", [f](const Sample& s) { return s.measured[f]; });
-      add(slip[f], "m/s", "%.5f", 1e3, "mm/s", [f](const Sample& s) { return s.slip_speed[f]; });
+      add(slip[f], "m/s", "%.5f", 1e3, "mm/s", [f](const Sample& s) { return s.slip[f].norm(); });
+    }
+    for (std::size_t f = 0; f < 4; ++f) {
+      static const char* names[4][3] = {{"foot_LF_x", "foot_LF_y", "foot_LF_z"},
+                                        {"foot_RF_x", "foot_RF_y", "foot_RF_z"},
+                                        {"foot_LH_x", "foot_LH_y", "foot_LH_z"},
+                                        {"foot_RH_x", "foot_RH_y", "foot_RH_z"}};
+      for (int i = 0; i < 3; ++i)
+        add(names[f][i], "m", "%.6f", 1, "m", [f, i](const Sample& s) { return s.p_foot[f][i]; });
     }
     for (std::size_t i = 0; i < 3; ++i) {
       static const char* names[3] = {"vx", "vy", "vz"};
@@ -114,7 +124,9 @@ void run_gnuplot(const std::filesystem::path& gp, const std::filesystem::path& p
 std::string using_of(const Column& c) {
   const int n = csv_column(c.name);
   char buf[64];
-  if (c.plot_scale == 1.0)
+  if (c.plot_log)
+    std::snprintf(buf, sizeof buf, "u 1:($%d+1e-6)", n);  // zero cost: at the floor, not dropped
+  else if (c.plot_scale == 1.0)
     std::snprintf(buf, sizeof buf, "u 1:%d", n);
   else
     std::snprintf(buf, sizeof buf, "u 1:($%d*%g)", n, c.plot_scale);
@@ -169,7 +181,8 @@ void plot_run(const std::filesystem::path& csv, const std::filesystem::path& png
       << line("push_fy", "push f_y") << ", '' " << line("push_fz", "push f_z") << "\n"
       << "set ylabel 'm/s, m'\nplot " << f << ' ' << line("vx", "v_x") << ", '' " << line("vx_cmd", "v_x cmd")
       << ", '' " << line("vy", "v_y") << ", '' " << line("vy_cmd", "v_y cmd") << ", '' " << line("px", "x") << "\n"
-      << "set ylabel 'QP cost'\nplot " << f << ' ' << line("qp_cost", "qp_cost") << "\n"
+      << "set ylabel 'QP cost (+1e-6, log)'\nset logscale y\nset format y '%g'\nplot " << f << ' '
+      << line("qp_cost", "qp_cost") << "\nunset logscale y\nset format y '% h'\n"
       << "set ylabel 'contact (planned; true dotted)'\nset yrange [-0.5:8]\nplot " << f;
     const char* feet[4] = {"LF", "RF", "LH", "RH"};
     for (int i = 0; i < 4; ++i) {
@@ -196,7 +209,9 @@ void plot_overlay(std::span<const PlotSeries> series, std::span<const std::strin
     for (const std::string& name : signals) {
       const Column* c = find_column(name);
       if (c == nullptr) continue;
-      o << "set ylabel '" << c->name << (c->plot_unit.empty() ? "" : " [" + std::string(c->plot_unit) + "]")
+      o << (c->plot_log ? "set logscale y\nset format y '%g'\n" : "unset logscale y\nset format y '% h'\n")
+        << "set ylabel '" << c->name
+        << (c->plot_unit.empty() ? "" : " [" + std::string(c->plot_unit) + "]") << (c->plot_log ? " (+1e-6, log)" : "")
         << "'\nplot ";
       for (std::size_t i = 0; i < series.size(); ++i) {
         o << (i ? ", " : "") << "'" << series[i].csv.string() << "' " << using_of(*c) << " w l t '" << series[i].label

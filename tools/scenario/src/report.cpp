@@ -33,7 +33,7 @@ Outcome evaluate(const Scenario& scenario, const RunResult& run) {
   Outcome o;
   o.stopped_at = run.context.stopped_at;
   o.figures = figures_of(scenario, run);
-  o.verdict = judge(scenario, o.figures);
+  o.verdict = judge(scenario, o.figures, run.context.short_run);
   // A metric the scenario cannot compute (a window without samples) fails the run,
   // criterion or not; one the plugin cannot provide fails only its criteria.
   for (const auto& f : o.figures) {

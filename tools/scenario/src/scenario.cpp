@@ -259,6 +259,7 @@ Scenario parse_scenario(const Value& root, const fs::path& source_root, bool all
             if (x.target) y->fail("give target or target_metric, not both");
           }
           if (auto y = cm.optional("rel_tol")) x.rel_tol = y->as_double(0.0, kHuge);
+          if (auto y = cm.optional("full_only")) x.full_only = y->as_bool();
         });
         const bool has_target = x.target || !x.target_metric.empty();
         if (has_target != x.rel_tol.has_value()) c.fail("a target needs rel_tol, and rel_tol a target");

@@ -90,6 +90,7 @@ struct Criterion {
   std::string metric;
   std::optional<double> min, max, target, rel_tol;
   std::string target_metric;
+  bool full_only = false;  ///< not judged in a --short run (e.g. a distance to cover)
 };
 
 enum class StateSource {
