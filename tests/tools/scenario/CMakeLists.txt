@@ -53,11 +53,35 @@ endif()
 
 # The scenarios of tools/scenario/scenarios in their short (CI) form; each run writes its
 # CSV and PNG to this build folder. load_walk carries 5 kg (compensation switched on while
-# walking); its 10 kg form falls before compensation (docs/results.md, "Scenarios").
-foreach(name IN ITEMS stand push load walk load_walk)
+# walking); its 10 kg form (payload_walk) falls before compensation (docs/results.md).
+function(legd_scenario_short name)
+  cmake_parse_arguments(ARG "DISABLED" "" "" ${ARGN})
   add_test(NAME scenario.${name}
-           COMMAND legd-scenario ${scenarios}/${name}.yaml --short ${out}
+           COMMAND legd-scenario ${scenarios}/${name}.yaml --short --jobs 2 ${out}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(scenario.${name} PROPERTIES TIMEOUT 300 LABELS scenario
                        ENVIRONMENT "LEGD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  if(ARG_DISABLED)
+    set_tests_properties(scenario.${name} PROPERTIES DISABLED TRUE)
+  endif()
+endfunction()
+
+# Passing today.
+foreach(name IN ITEMS stand push load walk load_walk walk_long)
+  legd_scenario_short(${name})
+endforeach()
+
+# Issues 11 and 12: the short forms that today's gait cannot pass (baseline pass rates and
+# failing cases in docs/results.md, "Envelope and terrain"). Registered DISABLED so that CI
+# stays green; `ctest -L scenario` lists them as "Not Run (Disabled)". Once the gait passes
+# one, move it to the list above (each takes seconds: ~10-25 s of simulated time per case,
+# most of it cut short by a fall today, two workers).
+#   walk_grid:      27 commands (3 x 3 x 3 over the envelope); 1 passes (standing still)
+#   push_walk:      24 pushes while walking (4 start times x 6 pushes); ~half fall
+#   payload_walk:   10 kg while walking (Fig. 6); falls before compensation
+#   ice:            mu 0.22 floor, controller mu 0.2 (Fig. 7); slips metres, not < 2 cm
+#   slope_up/down:  30 degrees (Fig. 8); falls within 0.5 s (the torso is held level)
+#   friction_sweep: controller mu 0.5 ... 0.08 (Fig. 9); the low-mu cases fall
+foreach(name IN ITEMS walk_grid push_walk payload_walk ice slope_up slope_down friction_sweep)
+  legd_scenario_short(${name} DISABLED)
 endforeach()
