@@ -79,7 +79,7 @@ endforeach()
 #   walk_grid:      27 commands (3 x 3 x 3 over the envelope); 1 passes (standing still)
 #   push_walk:      24 pushes while walking (4 start times x 6 pushes); ~half fall
 #   payload_walk:   10 kg while walking (Fig. 6); falls before compensation
-#   ice:            mu 0.22 floor, controller mu 0.2 (Fig. 7); slips metres, not < 2 cm
+#   ice:            mu 0.22 floor, controller mu 0.2 (Fig. 7); slides 0.6 m in 10 s, not < 2 cm
 #   slope_up/down:  30 degrees (Fig. 8); falls within 0.5 s (the torso is held level)
 #   friction_sweep: controller mu 0.5 ... 0.08 (Fig. 9); the low-mu cases fall
 foreach(name IN ITEMS walk_grid push_walk payload_walk ice slope_up slope_down friction_sweep)
