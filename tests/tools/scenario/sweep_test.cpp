@@ -94,7 +94,7 @@ TEST(Sweep, BadKeysAndPathsAreErrorsWithTheirPlace) {
   EXPECT_THAT(error_of("sweep:\n  grid:\n    - {name: vx, set: 'commands[1].vx', valeus: [1]}\n"),
               HasSubstr(":12:41: sweep.grid[0].valeus: unknown key 'valeus'"));
   EXPECT_THAT(error_of("sweep:\n  grid:\n    - {name: vx, set: 'commands[5].vx', values: [1]}\n"),
-              HasSubstr("sweep.grid[0].set: 'commands[5].vx': commands has 2 items, no [5]"));
+              HasSubstr(":12:23: sweep.grid[0].set: 'commands[5].vx': commands has 2 items, no [5]"));
   EXPECT_THAT(error_of("sweep:\n  grid:\n    - {name: vx, set: 'comands[1].vx', values: [1]}\n"),
               HasSubstr("'comands[1].vx': the file has no key 'comands'"));
   // A new last key goes in and the scenario loader names it.

@@ -321,7 +321,11 @@ RunResult run(const Scenario& sc, const RunOptions& opt) {
       break;
     }
   }
-  if (active) ctrl->deactivate();
+  if (active) {
+    ctrl->deactivate();
+  } else {
+    note("the plugin was never activated: no tick had a valid base state");
+  }
   return result;
 }
 

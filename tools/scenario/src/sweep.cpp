@@ -3,8 +3,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <map>
 
@@ -168,6 +170,8 @@ SweepSpec read_spec(const Value& v, bool short_run) {
         full = read_point_keys(am, "");
         brief = read_point_keys(am, "short_");
       });
+      axis.line = set->line();
+      axis.column = set->column();
       if (set->node().IsSequence()) {
         set->read_list([&](const Value& p) { axis.paths.push_back(p.as_string()); });
       } else {
@@ -271,7 +275,7 @@ std::optional<Sweep> load_sweep(const fs::path& file, const fs::path& source_roo
       for (std::size_t p = 0; p < axis.paths.size(); ++p) {
         const YAML::Node item = axis.paths.size() == 1 ? v : v[p];
         if (const std::string problem = set_path(node, parse_path(axis.paths[p]), item); !problem.empty())
-          throw config::ConfigError(root.file(), 0, 0, "sweep.grid[" + std::to_string(a) + "].set",
+          throw config::ConfigError(root.file(), axis.line, axis.column, "sweep.grid[" + std::to_string(a) + "].set",
                                     "'" + axis.paths[p] + "': " + problem);
       }
       c.values.push_back(axis.labels[at[a]]);
@@ -318,7 +322,10 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt) {
   auto reap = [&] {
     int status = 0;
     const pid_t pid = ::wait(&status);
-    if (pid < 0) return;
+    if (pid < 0) {
+      if (errno == EINTR) return;
+      throw std::runtime_error(std::string("waiting for a sweep worker: ") + std::strerror(errno));
+    }
     for (std::size_t k = 0; k < running.size(); ++k) {
       if (running[k].pid != pid) continue;
       const std::size_t i = running[k].index;

@@ -24,6 +24,7 @@ struct Axis {
   std::vector<std::string> paths;  ///< keys set together
   std::vector<YAML::Node> values;  ///< per point: the value (one path) or a list (several)
   std::vector<std::string> labels;
+  int line = 0, column = 0;  ///< of its `set`, for messages
 };
 
 struct SweepSpec {
