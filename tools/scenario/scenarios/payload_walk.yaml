@@ -3,7 +3,8 @@
 # (sagging, but walking), compensation (eq. 29) switched on at 9.2 s while walking, with
 # load_walk_controller.yaml's one re-latch. Estimated state, model error on: the estimate
 # F_hat then carries the payload and the model error together, so its target is the
-# unknown weight -(true mass - URDF mass) g (reported, with the payload's own -98.1 N).
+# unknown weight -(true mass - URDF mass) g (the payload alone: -98.1 N; with seed 1's
+# model error: -100.4 N).
 # Pass: no fall, after compensation (17.8 s-end) mean |e_z| < 5 mm and F_hat_z within 10 %
 # of the unknown weight. Today the 10 kg crawl falls before compensation (load_walk.yaml
 # carries 5 kg with the simulator's truth).
