@@ -21,6 +21,7 @@ std::uint32_t classify_error_frame(const CanFrame& frame) {
     if ((status & (CAN_ERR_CRTL_RX_OVERFLOW | CAN_ERR_CRTL_TX_OVERFLOW)) != 0) {
       flags |= kErrRxOverflow;
     }
+    if ((status & CAN_ERR_CRTL_ACTIVE) != 0) flags |= kErrActive;
   }
   constexpr std::uint32_t kOthers = CAN_ERR_LOSTARB | CAN_ERR_TRX | CAN_ERR_BUSERROR;
   if ((cls & kOthers) != 0) flags |= kErrOther;

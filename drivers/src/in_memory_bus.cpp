@@ -2,6 +2,8 @@
 #include "legd/drivers/in_memory_bus.hpp"
 
 #include <cerrno>
+
+#include "legd/drivers/error_frame.hpp"
 #include <stdexcept>
 #include <vector>
 
@@ -54,6 +56,11 @@ std::size_t InMemoryCanBus::send(std::span<const CanFrame> frames) noexcept {
     counters_.tx_last_errno = ENOTCONN;
     return 0;
   }
+  if (send_error_ != 0 && !frames.empty()) {
+    count_send_failure(counters_, send_error_);
+    counters_.tx_dropped += frames.size();
+    return 0;
+  }
   Shared::Ring& ring = shared_->rings[1 - side_];
   std::size_t sent = 0;
   for (const CanFrame& frame : frames) {
@@ -81,6 +88,11 @@ std::size_t InMemoryCanBus::receive(std::span<CanFrame> out) noexcept {
   counters_.rx_overflow += ring.overflow;
   ring.overflow = 0;
   std::size_t n = 0;
+  if (has_injected_ && !out.empty()) {
+    out[n++] = injected_;
+    has_injected_ = false;
+    count_error_frame(injected_, counters_);
+  }
   while (n < out.size() && ring.size > 0) {
     out[n++] = ring.slots[ring.head];
     ring.head = (ring.head + 1) % ring.slots.size();
@@ -88,6 +100,12 @@ std::size_t InMemoryCanBus::receive(std::span<CanFrame> out) noexcept {
   }
   counters_.rx_frames += n;
   return n;
+}
+
+void InMemoryCanBus::inject_error_frame(const CanFrame& frame) noexcept {
+  injected_ = frame;
+  injected_.error = true;
+  has_injected_ = true;
 }
 
 std::size_t InMemoryCanBus::pending() const noexcept {

@@ -48,14 +48,7 @@ std::size_t SocketCanBus::send(std::span<const CanFrame> frames) noexcept {
       }
       const int error = result < 0 ? errno : EIO;
       if (error == EINTR) continue;
-      if (error == EAGAIN || error == EWOULDBLOCK) {
-        ++counters_.tx_would_block;
-      } else if (error == ENOBUFS) {
-        ++counters_.tx_no_buffer;
-      } else {
-        ++counters_.tx_errors;
-        counters_.tx_last_errno = error;
-      }
+      count_send_failure(counters_, error);
       // Drop what is left of this batch and of the span: stale next tick anyway.
       counters_.tx_dropped += (batch - done) + (frames.size() - next);
       counters_.tx_frames += done;

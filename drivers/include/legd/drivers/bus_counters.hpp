@@ -6,9 +6,19 @@
 // updated by the thread that calls send()/receive(); copy the struct to hand it to
 // another thread.
 
+#include <cerrno>
 #include <cstdint>
 
 namespace legd::drivers {
+
+/// A CAN controller's fault confinement state, as its error frames report it
+/// (ISO 11898-1: error-active, then warning at 96 errors, passive at 128, bus-off at 256).
+enum class ControllerState : std::uint8_t {
+  kErrorActive = 0,  ///< normal (also: never reported, or back after a restart)
+  kErrorWarning = 1,
+  kErrorPassive = 2,
+  kBusOff = 3,
+};
 
 struct BusCounters {
   // --- transmit ---------------------------------------------------------------------
@@ -45,10 +55,26 @@ struct BusCounters {
   std::uint64_t controller_overflow = 0; ///< the controller's own buffers overflowed
   /// Frames received and discarded: wrong size, truncated, remote requests (RTR).
   std::uint64_t rx_bad_frames = 0;
+  /// The controller's state by the latest error frame that reported one (only with
+  /// error frames opted in; a bus without them stays kErrorActive).
+  ControllerState controller_state = ControllerState::kErrorActive;
   /// receive() calls cut short by an error other than "nothing to read".
   std::uint64_t rx_errors = 0;
   /// errno of the latest rx_errors, 0 if none.
   int rx_last_errno = 0;
 };
+
+/// Counts a send() call cut short by `error` (errno) in the counter it belongs to:
+/// EAGAIN/EWOULDBLOCK, ENOBUFS, or any other (remembered in tx_last_errno).
+inline void count_send_failure(BusCounters& c, int error) noexcept {
+  if (error == EAGAIN || error == EWOULDBLOCK) {
+    ++c.tx_would_block;
+  } else if (error == ENOBUFS) {
+    ++c.tx_no_buffer;
+  } else {
+    ++c.tx_errors;
+    c.tx_last_errno = error;
+  }
+}
 
 }  // namespace legd::drivers

@@ -23,12 +23,15 @@ enum ErrorFrameFlags : std::uint32_t {
   kErrProtocol = 1u << 6,      ///< protocol violation (bit, form, stuff error)
   kErrRestarted = 1u << 7,     ///< the controller restarted after bus-off
   kErrOther = 1u << 8,         ///< any other error class (bus error, transceiver, lost arb.)
+  kErrActive = 1u << 9,        ///< the controller is back to error-active (CAN_ERR_CRTL_ACTIVE)
 };
 
 /// The faults an error frame reports; kErrNone for a frame that is not an error frame.
 std::uint32_t classify_error_frame(const CanFrame& frame);
 
-/// Counts a received error frame and the bus faults it reports into `counters`.
+/// Counts a received error frame and the bus faults it reports into `counters`, and
+/// follows the controller's state: bus-off; else passive or warning as reported; back to
+/// error-active on CAN_ERR_CRTL_ACTIVE or a restart.
 inline void count_error_frame(const CanFrame& frame, BusCounters& counters) {
   const std::uint32_t flags = classify_error_frame(frame);
   ++counters.rx_error_frames;
@@ -36,6 +39,15 @@ inline void count_error_frame(const CanFrame& frame, BusCounters& counters) {
   if ((flags & kErrPassive) != 0) ++counters.error_passive;
   if ((flags & kErrWarning) != 0) ++counters.error_warning;
   if ((flags & kErrRxOverflow) != 0) ++counters.controller_overflow;
+  if ((flags & kErrBusOff) != 0) {
+    counters.controller_state = ControllerState::kBusOff;
+  } else if ((flags & (kErrRestarted | kErrActive)) != 0) {
+    counters.controller_state = ControllerState::kErrorActive;
+  } else if ((flags & kErrPassive) != 0) {
+    counters.controller_state = ControllerState::kErrorPassive;
+  } else if ((flags & kErrWarning) != 0) {
+    counters.controller_state = ControllerState::kErrorWarning;
+  }
 }
 
 }  // namespace legd::drivers

@@ -46,6 +46,14 @@ class InMemoryCanBus final : public CanBus {
   /// Frames waiting to be received at this end.
   [[nodiscard]] std::size_t pending() const noexcept;
 
+  /// Tests: an error frame (frame.error set: class bits in id, details in data) that the
+  /// next receive() at this end returns first and counts (count_error_frame), as a
+  /// SocketCanBus with error frames opted in would. Real-time safe.
+  void inject_error_frame(const CanFrame& frame) noexcept;
+  /// Tests: from now on every send() fails as the kernel fails it, e.g. ENOBUFS (the
+  /// interface's queue is full) or EAGAIN, counted as SocketCanBus counts it; 0 heals.
+  void set_send_error(int error) noexcept { send_error_ = error; }
+
  private:
   struct Shared;
   friend std::pair<InMemoryCanBus, InMemoryCanBus> make_in_memory_bus_pair(
@@ -55,6 +63,9 @@ class InMemoryCanBus final : public CanBus {
   std::shared_ptr<Shared> shared_;
   int side_ = 0;  // 0 or 1: receives from ring side_, sends into ring 1 - side_
   BusCounters counters_;
+  int send_error_ = 0;
+  CanFrame injected_{};
+  bool has_injected_ = false;
 };
 
 /// Two connected ends. Not real-time safe (allocates the rings).
