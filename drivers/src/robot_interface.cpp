@@ -208,6 +208,7 @@ CommandResult RobotInterface::send_commands(std::span<const JointCommand> comman
       drive.velocity = command.velocity;
       drive.kp = command.kp;
       drive.kd = command.kd;
+      drive.arm = command.arm;
       const EncodeStatus status =
           protocol::encode_drive_command(drive, node_of_joint_[j], next.frames[frame_of_joint_[j]]);
       if (status != EncodeStatus::kOk) error = error_of(status);

@@ -62,11 +62,13 @@ class Watchdog : public ::testing::Test {
   static constexpr std::uint8_t kNode = 4;
   Watchdog() : dog_(kNode, {/*timeout_periods=*/3, /*off_periods=*/5, /*damping_kd=*/1.5}) {}
 
+  // Armed by default: the tests of the latch (ReArm*) send without it.
   CanFrame command_frame(std::uint8_t counter, Mode mode = Mode::kTorque, double torque = 2.0,
-                         std::uint8_t node = kNode) {
+                         std::uint8_t node = kNode, bool arm = true) {
     DriveCommand command;
     command.counter = counter;
     command.mode = mode;
+    command.arm = arm;
     command.torque = torque;
     CanFrame frame;
     EXPECT_EQ(encode_drive_command(command, node, frame), EncodeStatus::kOk);
@@ -160,6 +162,65 @@ TEST_F(Watchdog, AfterTrippingAnyCounterIsObeyed) {
   ASSERT_EQ(dog_.state(), WatchdogState::kOff);
   EXPECT_EQ(dog_.offer(command_frame(0)), CommandVerdict::kApplied);
   EXPECT_EQ(dog_.step().mode, Mode::kTorque);
+}
+
+// Issue 14: a tripped watchdog is latched. A fresh active command without ARM is refused
+// (the drive keeps damping and says so); off and damping are obeyed; ARM re-arms.
+TEST_F(Watchdog, ReArmIsRequiredAfterATrip) {
+  ASSERT_EQ(dog_.offer(command_frame(100)), CommandVerdict::kApplied);
+  EXPECT_TRUE(dog_.armed());
+  for (int i = 0; i < 4; ++i) dog_.step();
+  ASSERT_EQ(dog_.state(), WatchdogState::kDamping);
+  EXPECT_FALSE(dog_.armed());
+  // The host comes back and goes on commanding torque, unarmed: refused, damping stays.
+  for (std::uint8_t c = 1; c <= 20; ++c) {
+    EXPECT_EQ(dog_.offer(command_frame(c, Mode::kTorque, 5.0, kNode, false)), CommandVerdict::kNotArmed);
+    EXPECT_EQ(dog_.step().mode, Mode::kDamping) << int(c);
+    EXPECT_NE(dog_.status_bits() & drive_status::kWatchdogTripped, 0);
+    EXPECT_NE(dog_.status_bits() & drive_status::kCommandRejected, 0);
+  }
+  EXPECT_EQ(dog_.state(), WatchdogState::kDamping) << "fed by the host: not off";
+  // Damping is obeyed unarmed (the host's kd), and still does not arm.
+  DriveCommand damp;
+  damp.counter = 21;
+  damp.mode = Mode::kDamping;
+  damp.kd = 3.0;
+  CanFrame f;
+  ASSERT_EQ(encode_drive_command(damp, kNode, f), EncodeStatus::kOk);
+  EXPECT_EQ(dog_.offer(f), CommandVerdict::kApplied);
+  EXPECT_DOUBLE_EQ(dog_.step().kd, 3.0);
+  EXPECT_FALSE(dog_.armed());
+  // ARM: obeyed at once, and from then on without the flag.
+  EXPECT_EQ(dog_.offer(command_frame(22, Mode::kTorque, 5.0, kNode, true)), CommandVerdict::kApplied);
+  EXPECT_DOUBLE_EQ(dog_.step().torque, 5.0);
+  EXPECT_EQ(dog_.status_bits(), 0);
+  EXPECT_EQ(dog_.offer(command_frame(23, Mode::kTorque, 6.0, kNode, false)), CommandVerdict::kApplied);
+  EXPECT_DOUBLE_EQ(dog_.step().torque, 6.0);
+}
+
+TEST_F(Watchdog, ReArmIsRequiredAfterPowerUp) {
+  EXPECT_EQ(dog_.offer(command_frame(1, Mode::kJointImpedance, 0.0, kNode, false)), CommandVerdict::kNotArmed);
+  EXPECT_EQ(dog_.step().mode, Mode::kOff);
+  EXPECT_EQ(dog_.offer(command_frame(2, Mode::kJointImpedance, 0.0, kNode, true)), CommandVerdict::kApplied);
+  EXPECT_EQ(dog_.step().mode, Mode::kJointImpedance);
+}
+
+// The ARM flag on the wire: byte 15 bit 0; other bits of it are reserved.
+TEST(ReArmWire, TheFlagIsByte15Bit0) {
+  DriveCommand c;
+  c.counter = 1;
+  c.mode = Mode::kDamping;
+  c.kd = 1.0;
+  c.arm = true;
+  CanFrame f;
+  ASSERT_EQ(encode_drive_command(c, 3, f), EncodeStatus::kOk);
+  EXPECT_EQ(f.data[15], 0x01);
+  DriveCommand back;
+  ASSERT_EQ(decode_drive_command(f, 3, back), DecodeStatus::kOk);
+  EXPECT_TRUE(back.arm);
+  f.data[15] = 0x03;
+  test::reseal(f);
+  EXPECT_EQ(decode_drive_command(f, 3, back), DecodeStatus::kReservedNotZero);
 }
 
 }  // namespace

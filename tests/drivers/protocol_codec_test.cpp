@@ -520,9 +520,10 @@ TEST(ProtocolDecode, RefusesClassicExtendedAndErrorFrames) {
 TEST(ProtocolDecode, RefusesReservedBytesAndOtherVersions) {
   CanFrame frame;
   ASSERT_EQ(encode_drive_command(impedance_command(), 5, frame), EncodeStatus::kOk);
+  // Byte 15 is the flags (bit 0 ARM, the rest reserved), 16 and 17 are reserved.
   for (std::size_t i = 15; i < 18; ++i) {
     CanFrame bad = frame;
-    bad.data[i] = 1;
+    bad.data[i] = i == 15 ? 0x02 : 1;
     reseal(bad);
     DriveCommand out;
     EXPECT_EQ(decode_drive_command(bad, 5, out), DecodeStatus::kReservedNotZero) << i;

@@ -67,6 +67,7 @@ class RobotInterfaceTest : public ::testing::Test {
   void torque_commands() {
     for (std::size_t j = 0; j < commands_.size(); ++j) {
       commands_[j].mode = Mode::kTorque;
+      commands_[j].arm = true;  // the fake drives start unarmed (docs/can-protocol.md, "Re-arm")
       commands_[j].torque = 0.5 * static_cast<double>(j) - 2.0;
     }
   }

@@ -119,6 +119,7 @@ TEST_F(RobotInterfaceVcan, SyncsCommandsAndRepliesOverFourBuses) {
   std::vector<JointCommand> commands(config_.num_joints());
   for (std::size_t j = 0; j < commands.size(); ++j) {
     commands[j].mode = Mode::kTorque;
+    commands[j].arm = true;  // the fake drives start unarmed
     commands[j].torque = 1.5 - 0.25 * static_cast<double>(j);
   }
   constexpr int kTicks = 100;

@@ -19,7 +19,7 @@ constexpr std::size_t kVersion = 0, kReserved = 1, kTick = 2;
 }
 namespace command_at {
 constexpr std::size_t kCounter = 0, kMode = 1, kTorque = 2, kPosition = 4, kVelocity = 8,
-                      kKp = 11, kKd = 13, kReserved = 15, kReservedEnd = 18;
+                      kKp = 11, kKd = 13, kFlags = 15, kReserved = 16, kReservedEnd = 18;
 }
 namespace state_at {
 constexpr std::size_t kCounter = 0, kMode = 1, kStatus = 2, kPosition = 4, kVelocity = 8,
@@ -127,6 +127,7 @@ EncodeStatus encode_drive_command(const DriveCommand& command, std::uint8_t node
   put(data, command_at::kVelocity, 3, velocity);
   put(data, command_at::kKp, 2, kp);
   put(data, command_at::kKd, 2, kd);
+  data[command_at::kFlags] = command.arm ? kCommandFlagArm : 0;
   wire::seal(frame);
   out = frame;
   return EncodeStatus::kOk;
@@ -140,11 +141,13 @@ DecodeStatus decode_drive_command(const CanFrame& frame, std::uint8_t node_id,
   if (!is_device_node(node_id)) return DecodeStatus::kWrongId;
   const std::uint8_t* data = frame.data.data();
   if (!is_known_mode(data[command_at::kMode])) return DecodeStatus::kUnknownMode;
+  if ((data[command_at::kFlags] & ~kCommandFlagArm) != 0) return DecodeStatus::kReservedNotZero;
   for (std::size_t i = command_at::kReserved; i < command_at::kReservedEnd; ++i) {
     if (data[i] != 0) return DecodeStatus::kReservedNotZero;
   }
   DriveCommand command;
   command.counter = data[command_at::kCounter];
+  command.arm = (data[command_at::kFlags] & kCommandFlagArm) != 0;
   command.mode = static_cast<Mode>(data[command_at::kMode]);
   // Fields the mode does not use are 0 whatever the bytes say.
   if (uses_torque(command.mode)) {

@@ -36,6 +36,15 @@ CommandVerdict DriveWatchdog::offer(const CanFrame& frame) noexcept {
     last_rejected_ = true;
     return CommandVerdict::kStale;
   }
+  // Latched: after a trip (and from power-up) only off and damping until an ARM.
+  const bool active = command.mode != Mode::kOff && command.mode != Mode::kDamping;
+  if (command.arm) armed_ = true;
+  if (active && !armed_) {
+    last_rejected_ = true;
+    silent_ = 0;  // the host is there: the watchdog is fed, the command is not obeyed
+    fed_ = true;  // (the mode in force, off or damping, stays)
+    return CommandVerdict::kNotArmed;
+  }
   last_rejected_ = false;
   in_force_ = command;
   state_ = WatchdogState::kCommanded;
@@ -52,6 +61,7 @@ const DriveCommand& DriveWatchdog::step() noexcept {
   if (silent_ < std::numeric_limits<std::uint32_t>::max()) ++silent_;
   if (state_ == WatchdogState::kCommanded && silent_ >= config_.timeout_periods) {
     state_ = WatchdogState::kDamping;
+    armed_ = false;  // latched until an ARM
     freshness_.reset();
     in_force_ = damping_command();
   }
@@ -65,7 +75,7 @@ const DriveCommand& DriveWatchdog::step() noexcept {
 
 std::uint16_t DriveWatchdog::status_bits() const noexcept {
   std::uint16_t bits = 0;
-  if (state_ != WatchdogState::kCommanded) bits |= drive_status::kWatchdogTripped;
+  if (!armed_) bits |= drive_status::kWatchdogTripped;
   if (last_rejected_) bits |= drive_status::kCommandRejected;
   return bits;
 }

@@ -48,6 +48,7 @@ std::vector<drivers::JointCommand> commands_for(int tick) {
   std::vector<drivers::JointCommand> commands(12);
   for (std::size_t j = 0; j < commands.size(); ++j) {
     commands[j].mode = protocol::Mode::kJointImpedance;
+    commands[j].arm = true;  // the drives start unarmed
     commands[j].position = 0.01 * tick;
     commands[j].kp = 50.0;
     commands[j].kd = 1.0;

@@ -168,6 +168,7 @@ TEST_F(SimCanLying, JointImpedanceMovesTheJointsToANewPosture) {
   for (std::size_t j = 0; j < commands_.size(); ++j) {
     target[j] = start.q[j] + ((j % 2 == 0) ? 0.3 : -0.3);
     commands_[j].mode = Mode::kJointImpedance;
+    commands_[j].arm = true;  // the drives start unarmed
     commands_[j].position = target[j];
     commands_[j].kp = 150.0;
     commands_[j].kd = 3.0;
@@ -187,6 +188,7 @@ TEST_F(SimCanLying, JointImpedanceMovesTheJointsToANewPosture) {
 TEST_F(SimCanTest, BadCommandsAreRejectedAndCountedByTheDrives) {
   for (std::size_t j = 0; j < commands_.size(); ++j) {
     commands_[j].mode = Mode::kTorque;
+    commands_[j].arm = true;
     commands_[j].torque = 1.0;
   }
   for (int t = 0; t < 5; ++t) tick();
@@ -248,6 +250,7 @@ TEST_F(SimCanTest, SilencedDrivesDampWithinTheirWatchdogThenSwitchOff) {
   sim_ = std::make_unique<SimCanRobot>(config_, *robot_, buses_.device_ptrs, options);
   for (std::size_t j = 0; j < commands_.size(); ++j) {
     commands_[j].mode = Mode::kJointImpedance;
+    commands_[j].arm = true;  // the drives start unarmed
     commands_[j].position = robot_->sensors().q[j];
     commands_[j].kp = 80.0;
     commands_[j].kd = 2.0;
@@ -281,7 +284,7 @@ TEST_F(SimCanTest, SilencedDrivesDampWithinTheirWatchdogThenSwitchOff) {
   // The damping was the config's (gains.damping.kd, checked above); off has none.
   EXPECT_DOUBLE_EQ(robot_->drive(0).command().kd, 0.0);
   EXPECT_DOUBLE_EQ(sim_->watchdog_config(0).damping_kd, config_.gains.damping.kd[0]);
-  // A fresh command is obeyed at once, whatever its counter.
+  // A fresh armed command is obeyed at once, whatever its counter.
   tick();
   sync_and_collect();
   EXPECT_EQ(joint(0).state.mode, Mode::kJointImpedance);

@@ -85,6 +85,7 @@ std::vector<JointCommand> commands_for(const sim::InitialState& lying) {
   std::vector<JointCommand> commands(12);
   for (std::size_t j = 0; j < commands.size(); ++j) {
     commands[j].mode = protocol::Mode::kJointImpedance;
+    commands[j].arm = true;  // the drives start unarmed (docs/can-protocol.md, "Re-arm")
     commands[j].position = lying.q[j] + ((j % 2 == 0) ? 0.3 : -0.3);
     commands[j].kp = 150.0;
     commands[j].kd = 3.0;

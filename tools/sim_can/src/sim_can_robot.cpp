@@ -132,6 +132,7 @@ void SimCanRobot::offer(Bus& bus, const CanFrame& frame) noexcept {
   switch (drive.watchdog.offer(frame)) {
     case protocol::CommandVerdict::kApplied: bump(&DriveCounters::applied); break;
     case protocol::CommandVerdict::kStale: bump(&DriveCounters::stale); break;
+    case protocol::CommandVerdict::kNotArmed: bump(&DriveCounters::not_armed); break;
     case protocol::CommandVerdict::kMalformed: {
       bump(&DriveCounters::malformed);
       const auto reason = static_cast<std::size_t>(drive.watchdog.last_decode_status());

@@ -192,6 +192,7 @@ int run(const Options& o) {
   figure("replies_sent", c.replies_sent);
   figure("commands_applied", c.drives.applied);
   figure("commands_rejected.stale_counter", c.drives.stale);
+  figure("commands_rejected.not_armed", c.drives.not_armed);
   figure("commands_rejected.bad_checksum", c.drives.rejected(protocol::DecodeStatus::kBadChecksum));
   figure("commands_rejected.wrong_length", c.drives.rejected(protocol::DecodeStatus::kWrongLength));
   figure("commands_rejected.wrong_format", c.drives.rejected(protocol::DecodeStatus::kWrongFormat));

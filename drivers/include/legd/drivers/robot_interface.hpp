@@ -53,6 +53,9 @@ struct JointCommand {
   double velocity = 0.0;  ///< [rad/s] dq_des (joint impedance)
   double kp = 0.0;        ///< [Nm/rad] (joint impedance)
   double kd = 0.0;        ///< [Nm s/rad] (damping, joint impedance)
+  /// ARM flag: re-arms a drive whose watchdog tripped (docs/can-protocol.md, "Re-arm").
+  /// Only on the host's explicit decision.
+  bool arm = false;
 };
 
 struct JointSignal {
@@ -151,6 +154,12 @@ class RobotInterface {
   /// send_commands() calls refused.
   [[nodiscard]] std::uint64_t commands_refused() const noexcept { return commands_refused_; }
   [[nodiscard]] std::size_t num_buses() const noexcept { return buses_.size(); }
+  /// The transport's counters of bus `bus` (< num_buses()). Real-time safe.
+  [[nodiscard]] const BusCounters& bus_counters(std::size_t bus) const noexcept {
+    return buses_[bus].bus->counters();
+  }
+  /// Command frames a send_commands() call sends when all goes well (one per joint).
+  [[nodiscard]] std::size_t command_frames() const noexcept { return state_.num_joints; }
 
  private:
   struct Slot {

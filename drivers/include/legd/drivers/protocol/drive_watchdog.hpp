@@ -9,10 +9,14 @@
 //      the command in force, and the watchdog is fed;
 //   2. step() ends the period and returns the command to apply for the next one.
 // Without a fresh command for `timeout_periods` periods the drive goes to damping
-// (tau = -damping_kd * dq), and after `off_periods` more to off. It stays there until
-// the next fresh command, which is applied at once. Entering damping forgets the last
-// counter, so a restarted host is obeyed whatever counter it starts from.
-// A drive starts in off, watchdog tripped, waiting for its first command.
+// (tau = -damping_kd * dq), and after `off_periods` more to off. The trip is latched:
+// from then on the drive is not armed and obeys fresh off and damping commands only; an
+// active command (freeze, torque, joint impedance) is refused (status "command refused")
+// unless it carries the ARM flag, which re-arms the drive and is applied at once. So a
+// host that stalled and comes back does not move the robot until it decides to, as with
+// moteus's and ODRI's latched timeouts. Entering damping forgets the last counter, so a
+// restarted host is obeyed whatever counter it starts from.
+// A drive starts in off, not armed, waiting for its first command.
 //
 // Real-time safe: no allocation, no exception.
 
@@ -53,6 +57,7 @@ enum class CommandVerdict : std::uint8_t {
   kIgnored,    ///< not a command for this drive (other id): not an error
   kMalformed,  ///< addressed to this drive but refused by the decoder (see last_decode_status)
   kStale,      ///< well-formed but its counter is not newer than the last applied
+  kNotArmed,   ///< fresh and well-formed, but an active mode while not armed, without ARM
 };
 
 class DriveWatchdog {
@@ -69,6 +74,8 @@ class DriveWatchdog {
   const DriveCommand& step() noexcept;
 
   [[nodiscard]] WatchdogState state() const noexcept { return state_; }
+  /// Armed: active commands are obeyed (an ARM command since power-up or the last trip).
+  [[nodiscard]] bool armed() const noexcept { return armed_; }
   /// The command in force (the last fresh one, or damping / off).
   [[nodiscard]] const DriveCommand& command() const noexcept { return in_force_; }
   /// Whole periods since the last fresh command (saturates).
@@ -76,7 +83,7 @@ class DriveWatchdog {
   /// The decoder's verdict on the last kMalformed frame.
   [[nodiscard]] DecodeStatus last_decode_status() const noexcept { return last_decode_; }
   [[nodiscard]] std::uint8_t node_id() const noexcept { return node_id_; }
-  /// drive_status bits the watchdog contributes: kWatchdogTripped while damping or off,
+  /// drive_status bits the watchdog contributes: kWatchdogTripped while not armed,
   /// kCommandRejected if the latest command frame for this drive was refused.
   [[nodiscard]] std::uint16_t status_bits() const noexcept;
 
@@ -91,6 +98,7 @@ class DriveWatchdog {
   DriveCommand in_force_;
   std::uint32_t silent_ = 0;
   bool fed_ = false;
+  bool armed_ = false;
   bool last_rejected_ = false;
   DecodeStatus last_decode_ = DecodeStatus::kOk;
 };

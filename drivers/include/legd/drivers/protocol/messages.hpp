@@ -56,7 +56,10 @@ inline constexpr std::uint16_t kOverTemperature = 1U << 0;
 inline constexpr std::uint16_t kOverCurrent = 1U << 1;
 inline constexpr std::uint16_t kSupplyVoltage = 1U << 2;    ///< under- or over-voltage
 inline constexpr std::uint16_t kEncoderFault = 1U << 3;
-inline constexpr std::uint16_t kWatchdogTripped = 1U << 4;  ///< commands stopped: damping/off
+/// Not armed: the watchdog tripped (commands stopped) or the drive never was armed since
+/// power-up. It then obeys off and damping commands only, until a command with the ARM
+/// flag (DriveCommand::arm) re-arms it (docs/can-protocol.md, "Re-arm").
+inline constexpr std::uint16_t kWatchdogTripped = 1U << 4;
 inline constexpr std::uint16_t kCommandRejected = 1U << 5;  ///< last command malformed or stale
 inline constexpr std::uint16_t kPositionLimit = 1U << 6;
 inline constexpr std::uint16_t kSaturated = 1U << 7;        ///< a reading hit its field's range
@@ -76,11 +79,17 @@ struct Sync {
   friend constexpr bool operator==(const Sync&, const Sync&) = default;
 };
 
+/// Drive command byte 15: flags. Bit 0: ARM (re-arm a drive whose watchdog tripped).
+inline constexpr std::uint8_t kCommandFlagArm = 0x01;
+
 /// host -> one drive. Fields a mode does not use are sent as 0 and decoded as 0:
 /// off, freeze: none; damping: kd; torque: torque; joint impedance: all.
 struct DriveCommand {
   std::uint8_t counter = 0;  ///< incremented per command; the drive applies only newer ones
   Mode mode = Mode::kOff;
+  /// ARM: the host re-arms a drive that is not armed (watchdog tripped, or since
+  /// power-up); an explicit decision, never sent by default.
+  bool arm = false;
   double torque = 0.0;    ///< [Nm] feed-forward joint torque
   double position = 0.0;  ///< [rad] q_des
   double velocity = 0.0;  ///< [rad/s] dq_des

@@ -72,6 +72,7 @@ struct SimCanOptions {
 struct DriveCounters {
   std::uint64_t applied = 0;       ///< fresh, well-formed commands
   std::uint64_t stale = 0;         ///< well-formed, counter not newer
+  std::uint64_t not_armed = 0;     ///< an active mode while not armed, without ARM (refused)
   std::uint64_t malformed = 0;     ///< refused by the decoder (by reason below)
   /// By protocol::DecodeStatus (index = its value): kBadChecksum, kWrongLength, ...
   std::array<std::uint64_t, 8> by_decode_status{};
