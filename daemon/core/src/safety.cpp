@@ -18,6 +18,15 @@ EventCode code_of(Fault f) noexcept {
     case Fault::kPluginError: return EventCode::kFaultPluginError;
     case Fault::kValidationFailed: return EventCode::kFaultValidation;
     case Fault::kDriveFault: return EventCode::kFaultDriveFault;
+    case Fault::kPluginOverrun: return EventCode::kFaultPluginOverrun;
+    case Fault::kPluginCrashed: return EventCode::kFaultPluginCrashed;
+    case Fault::kPluginThrew: return EventCode::kFaultPluginThrew;
+    case Fault::kImuStale: return EventCode::kFaultImuStale;
+    case Fault::kPositionLimit: return EventCode::kFaultPositionLimit;
+    case Fault::kVelocityLimit: return EventCode::kFaultVelocityLimit;
+    case Fault::kBusOff: return EventCode::kFaultBusOff;
+    case Fault::kBusErrorPassive: return EventCode::kFaultBusErrorPassive;
+    case Fault::kBusTxFull: return EventCode::kFaultBusTxFull;
   }
   return EventCode::kFaultPluginError;
 }
@@ -169,6 +178,14 @@ bool SafetyMachine::measured_posture_finite() const noexcept {
 void SafetyMachine::begin_tick(std::uint64_t tick, std::span<const double> q_measured,
                                FaultMask faults, std::int16_t fault_joint,
                                std::int32_t fault_detail) noexcept {
+  std::array<FaultInfo, kFaultCount> details;
+  details.fill(FaultInfo{fault_joint, fault_detail});
+  begin_tick(tick, q_measured, faults, details);
+}
+
+void SafetyMachine::begin_tick(std::uint64_t tick, std::span<const double> q_measured,
+                               FaultMask faults,
+                               const std::array<FaultInfo, kFaultCount>& details) noexcept {
   tick_ = tick;
   for (std::uint32_t i = 0; i < config_.joint_count; ++i) {
     q_[i] = i < q_measured.size() ? q_measured[i] : std::nan("");
@@ -177,7 +194,7 @@ void SafetyMachine::begin_tick(std::uint64_t tick, std::span<const double> q_mea
   const FaultMask onsets = faults & ~fault_levels_;
   fault_levels_ = faults;
   for (std::size_t b = 0; b < kFaultCount; ++b) {
-    if ((onsets & (1U << b)) != 0) fault(static_cast<Fault>(1U << b), fault_joint, fault_detail);
+    if ((onsets & (1U << b)) != 0) fault(static_cast<Fault>(1U << b), details[b].joint, details[b].detail);
   }
   // An interpolation that output progress 1 last tick is done.
   if (state_ == State::kStandUp && tick_ - entry_tick_ > config_.stand_up_ticks) {
@@ -199,6 +216,8 @@ Refusal SafetyMachine::request(Request r, std::int64_t request_id) noexcept {
       t.refusal = Refusal::kFaultActive;
     } else if (!measured_posture_finite()) {
       t.refusal = Refusal::kInvalidPosture;
+    } else if (!controller_usable_) {
+      t.refusal = Refusal::kPluginUnusable;
     }
   }
   if (t.refusal == Refusal::kAlreadyInState) {
@@ -238,8 +257,9 @@ Refusal SafetyMachine::request_raw(std::int32_t requested_mode, std::int64_t req
 }
 
 void SafetyMachine::fault(Fault f, std::int16_t joint, std::int32_t detail) noexcept {
-  // ESTOP is latched and already damps; DAMPING stays DAMPING. Both record the fault.
-  const State to = (state_ == State::kEstop) ? State::kEstop : State::kDamping;
+  // ESTOP is latched and already damps; DAMPING stays DAMPING; IDLE keeps its drives
+  // off (a fault never switches them on, armed or not). All record the fault.
+  const State to = (state_ == State::kEstop || state_ == State::kIdle) ? state_ : State::kDamping;
   enter(to, code_of(f), Request::kDamping, -1, joint, detail, Severity::kError);
 }
 

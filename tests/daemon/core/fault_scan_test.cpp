@@ -57,6 +57,45 @@ TEST(ScanFaults, OnlyConfiguredStatusBitsAreFaults) {
   EXPECT_EQ(s.detail, kOverCurrent);
 }
 
+// Issue 14: a silent IMU, and measured positions and velocities beyond drives.limits,
+// are faults of their own, each with its own joint and detail; readings of a stale joint
+// are not judged (the stale fault covers it).
+TEST(ScanFaults, SilentImuAndJointLimitsAreFaultsWithTheirOwnDetail) {
+  FaultScanLimits l = limits();
+  l.check_joint_limits = true;
+  for (std::size_t j = 0; j < 12; ++j) {
+    l.position_lower[j] = -1.0;
+    l.position_upper[j] = 1.0;
+    l.velocity[j] = 15.0;
+  }
+  std::array<std::uint32_t, 12> ages{};
+  std::array<double, 12> q{}, dq{};
+  FaultScanExtra x{q, dq, 2, true};
+  EXPECT_EQ(scan_faults(ages, {}, 0, x, l).faults, 0u);
+  x.imu_age_ticks = 3;
+  q[3] = 1.25;
+  dq[7] = -15.5;
+  q[9] = 5.0;   // beyond the limit, but joint 9 is stale: not judged
+  ages[9] = 4;
+  FaultScan s = scan_faults(ages, {}, 11, x, l);
+  EXPECT_EQ(s.faults, mask(Fault::kImuStale) | mask(Fault::kPositionLimit) | mask(Fault::kVelocityLimit) |
+                          mask(Fault::kDriveStale) | mask(Fault::kOverruns));
+  const auto& d = s.details;
+  EXPECT_EQ(d[fault_bit(Fault::kImuStale)].detail, 3);
+  EXPECT_EQ(d[fault_bit(Fault::kPositionLimit)].joint, 3);
+  EXPECT_EQ(d[fault_bit(Fault::kPositionLimit)].detail, 1250);  // mrad
+  EXPECT_EQ(d[fault_bit(Fault::kVelocityLimit)].joint, 7);
+  EXPECT_EQ(d[fault_bit(Fault::kVelocityLimit)].detail, -15500);  // mrad/s
+  EXPECT_EQ(d[fault_bit(Fault::kDriveStale)].joint, 9);
+  EXPECT_EQ(d[fault_bit(Fault::kDriveStale)].detail, 4);
+  EXPECT_EQ(d[fault_bit(Fault::kOverruns)].joint, -1);  // not joint 9's
+  EXPECT_EQ(d[fault_bit(Fault::kOverruns)].detail, 11);
+  x.check_imu = false;
+  l.check_joint_limits = false;
+  s = scan_faults(ages, {}, 0, x, l);
+  EXPECT_EQ(s.faults, mask(Fault::kDriveStale));
+}
+
 TEST(ScanFaults, KConsecutiveOverrunsAreAFault) {
   const std::array<std::uint32_t, 12> ages{};
   EXPECT_EQ(scan_faults(ages, {}, 9, limits()).faults, 0u);

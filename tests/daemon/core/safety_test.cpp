@@ -24,9 +24,11 @@ constexpr std::array<State, kStateCount> kStates = {State::kIdle,    State::kDam
 constexpr std::array<Request, kRequestCount> kRequests = {
     Request::kIdle,    Request::kDamping, Request::kStandUp,   Request::kControl,
     Request::kSitDown, Request::kEstop,   Request::kClearEstop};
-constexpr std::array<Fault, kFaultCount> kFaults = {Fault::kDriveStale, Fault::kOverruns,
-                                                    Fault::kPluginError, Fault::kValidationFailed,
-                                                    Fault::kDriveFault};
+constexpr std::array<Fault, kFaultCount> kFaults = {
+    Fault::kDriveStale,     Fault::kOverruns,      Fault::kPluginError,   Fault::kValidationFailed,
+    Fault::kDriveFault,     Fault::kPluginOverrun, Fault::kPluginCrashed, Fault::kPluginThrew,
+    Fault::kImuStale,       Fault::kPositionLimit, Fault::kVelocityLimit, Fault::kBusOff,
+    Fault::kBusErrorPassive, Fault::kBusTxFull};
 
 std::vector<EventRecord> drain(EventRing& ring) {
   std::vector<EventRecord> out;
@@ -155,7 +157,7 @@ void expect_damping_output(const SafetyMachine& sm, const SafetyOutput& o) {
   }
 }
 
-TEST(SafetyMachine, EveryFaultFromEveryStateGoesToDampingAtOnce) {
+TEST(SafetyMachine, EveryFaultFromEveryStateButIdleGoesToDampingAtOnce) {
   for (const State from : kStates) {
     for (const Fault f : kFaults) {
       for (const bool via_begin_tick : {true, false}) {
@@ -169,12 +171,17 @@ TEST(SafetyMachine, EveryFaultFromEveryStateGoesToDampingAtOnce) {
           rig.step();
           rig.sm.fault(f, 7, 42);
         }
-        // ESTOP is latched (and damps already); everything else is DAMPING now.
-        const State want = from == State::kEstop ? State::kEstop : State::kDamping;
+        // ESTOP is latched (and damps already); IDLE keeps the drives off (issue 14: a
+        // fault never switches them on); everything else is DAMPING now.
+        const State want = (from == State::kEstop || from == State::kIdle) ? from : State::kDamping;
         EXPECT_EQ(rig.sm.state(), want);
         const SafetyOutput& o = rig.sm.output();
         EXPECT_EQ(o.state, want);
-        expect_damping_output(rig.sm, o);
+        if (want == State::kIdle) {
+          for (std::uint32_t i = 0; i < kJoints; ++i) EXPECT_EQ(o.joints[i].mode, DriveMode::kOff) << i;
+        } else {
+          expect_damping_output(rig.sm, o);
+        }
         const auto ev = drain(*rig.events);
         ASSERT_EQ(ev.size(), 1u);
         EXPECT_EQ(ev[0].from, from);
@@ -190,6 +197,36 @@ TEST(SafetyMachine, EveryFaultFromEveryStateGoesToDampingAtOnce) {
       }
     }
   }
+}
+
+// Each fault's onset carries its own joint and detail: an overrun that starts while a
+// drive is stale does not borrow the drive's joint and age (issue 14).
+TEST(SafetyMachine, EachFaultOnsetCarriesItsOwnDetail) {
+  Rig rig;
+  rig.reach(State::kControl);
+  std::array<FaultInfo, kFaultCount> d{};
+  d[0] = {5, 3};      // kDriveStale: joint 5, 3 ticks
+  d[1] = {-1, 10};    // kOverruns: 10 in a row
+  rig.sm.begin_tick(++rig.tick, rig.q, mask(Fault::kDriveStale), d);
+  rig.sm.begin_tick(++rig.tick, rig.q, mask(Fault::kDriveStale) | mask(Fault::kOverruns), d);
+  const auto ev = drain(*rig.events);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_EQ(ev[0].code, EventCode::kFaultDriveStale);
+  EXPECT_EQ(ev[0].joint, 5);
+  EXPECT_EQ(ev[0].detail, 3);
+  EXPECT_EQ(ev[1].code, EventCode::kFaultOverruns);
+  EXPECT_EQ(ev[1].joint, -1);
+  EXPECT_EQ(ev[1].detail, 10);
+  EXPECT_NE(describe(ev[1]).find("10 consecutive tick overruns"), std::string::npos) << describe(ev[1]);
+}
+
+TEST(SafetyMachine, StandUpRefusedWhileThePluginIsUnusable) {
+  Rig rig;
+  rig.reach(State::kDamping);
+  rig.sm.set_controller_usable(false);
+  EXPECT_EQ(rig.sm.request(Request::kStandUp), Refusal::kPluginUnusable);
+  rig.sm.set_controller_usable(true);
+  EXPECT_EQ(rig.sm.request(Request::kStandUp), Refusal::kNone);
 }
 
 TEST(SafetyMachine, FaultLevelsActOnOnsetOnly) {

@@ -46,8 +46,17 @@ enum class Fault : std::uint32_t {
   kPluginError = 1U << 2,       ///< the plugin's activate/update returned non-OK
   kValidationFailed = 1U << 3,  ///< the plugin's output failed the OutputValidator
   kDriveFault = 1U << 4,        ///< a drive reports a fault bit
+  kPluginOverrun = 1U << 5,     ///< a plugin call over its time budget, or not back at all
+  kPluginCrashed = 1U << 6,     ///< a fatal signal in the plugin (its worker is parked)
+  kPluginThrew = 1U << 7,       ///< an exception crossed the plugin's C ABI
+  kImuStale = 1U << 8,          ///< the IMU did not reply in time (age above the limit)
+  kPositionLimit = 1U << 9,     ///< a measured joint position outside drives.limits.position
+  kVelocityLimit = 1U << 10,    ///< a measured |joint velocity| above drives.limits.velocity
+  kBusOff = 1U << 11,           ///< a CAN controller reported bus-off
+  kBusErrorPassive = 1U << 12,  ///< a CAN controller error-passive for longer than allowed
+  kBusTxFull = 1U << 13,        ///< commands not sent (ENOBUFS/EAGAIN) k ticks in a row
 };
-inline constexpr std::size_t kFaultCount = 5;
+inline constexpr std::size_t kFaultCount = 14;
 using FaultMask = std::uint32_t;
 [[nodiscard]] constexpr FaultMask mask(Fault f) noexcept { return static_cast<FaultMask>(f); }
 inline constexpr FaultMask kAllFaults = (1U << kFaultCount) - 1;
@@ -63,6 +72,15 @@ enum class Refusal : std::uint8_t {
   kInvalidPosture,  ///< STAND_UP refused: a measured joint position is not finite
   kUnknownRequest,  ///< a request number outside the enumeration
   kNotArmed,        ///< the daemon may not arm the drives (real-time set-up failed): IDLE only
+  kPluginUnusable,  ///< STAND_UP refused: the controller plugin crashed or still runs a call
+};
+
+/// Where a fault was found: the joint (or -1) and a detail whose meaning depends on the
+/// fault (docs/daemon.md, "Faults": an age in ticks, status bits, microseconds, a signal,
+/// a position in mrad, a bus index, ...).
+struct FaultInfo {
+  std::int16_t joint = -1;
+  std::int32_t detail = 0;
 };
 
 /// Stable event codes (event_t.code). Kept as a catalogue: never renumber.
@@ -71,11 +89,23 @@ enum class EventCode : std::int32_t {
   kStandUpComplete = 101,  ///< STAND_UP -> CONTROL at the end of the interpolation
   kSitDownComplete = 102,  ///< SIT_DOWN -> DAMPING at the end of the interpolation
   kControllerSwitched = 103,  ///< a reloaded controller took over (detail: switch count)
+  kCommandClamped = 104,      ///< a velocity command outside the controller's envelope, scaled into it (detail: n x 1000)
   kFaultDriveStale = 200,  ///< + to_state DAMPING (or ESTOP/DAMPING kept)
   kFaultOverruns = 201,
   kFaultPluginError = 202,
   kFaultValidation = 203,
   kFaultDriveFault = 204,
+  kFaultPluginOverrun = 205,
+  kFaultPluginCrashed = 206,
+  kFaultPluginThrew = 207,
+  kFaultImuStale = 208,
+  kFaultPositionLimit = 209,
+  kFaultVelocityLimit = 210,
+  kFaultBusOff = 211,
+  kFaultBusErrorPassive = 212,
+  kFaultBusTxFull = 213,
+  kBusWarning = 250,      ///< a bus condition that is reported, not a fault (detail: bus)
+  kBusRecovered = 251,    ///< a bus fault condition cleared (detail: bus)
   kRequestRefused = 300,  ///< `refusal` says why
 };
 
@@ -95,7 +125,18 @@ struct EventRecord {
   Request request = Request::kIdle;  ///< the request (kRequestAccepted / kRequestRefused)
   Refusal refusal = Refusal::kNone;
   std::int16_t joint = -1;  ///< joint index the fault concerns, -1 if none
+  /// kBusWarning: which condition (BusWarning), else 0.
+  std::uint8_t aux = 0;
 };
+
+/// Bus conditions reported as kBusWarning (EventRecord::aux); joint = the bus index,
+/// detail = how often it happened since the last report.
+inline constexpr std::uint8_t kBusWarnRxOverflow = 1;
+inline constexpr std::uint8_t kBusWarnErrorWarning = 2;
+inline constexpr std::uint8_t kBusWarnErrorPassive = 3;
+inline constexpr std::uint8_t kBusWarnTxDropped = 4;
+inline constexpr std::uint8_t kBusWarnRestartFailed = 5;
+[[nodiscard]] const char* bus_warning_name(std::uint8_t w) noexcept;
 
 /// Events from the real-time tick to the telemetry thread.
 using EventRing = SpscRing<EventRecord, 256>;

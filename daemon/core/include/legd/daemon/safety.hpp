@@ -130,6 +130,9 @@ class SafetyMachine {
   /// interpolation. `joint`/`detail` go into the fault events. Real-time safe.
   void begin_tick(std::uint64_t tick, std::span<const double> q_measured, FaultMask faults,
                   std::int16_t fault_joint = -1, std::int32_t fault_detail = 0) noexcept;
+  /// As above with each fault's own joint and detail (`details[b]` for bit b). Real-time safe.
+  void begin_tick(std::uint64_t tick, std::span<const double> q_measured, FaultMask faults,
+                  const std::array<FaultInfo, kFaultCount>& details) noexcept;
 
   /// An operator request, applied at once (call between begin_tick and output). Returns
   /// kNone when accepted (a transition and its event), else the reason (and a refusal
@@ -144,9 +147,13 @@ class SafetyMachine {
   /// when the real-time set-up failed outside a development run. Real-time safe.
   void set_armed(bool armed) noexcept { armed_ = armed; }
   [[nodiscard]] bool armed() const noexcept { return armed_; }
+  /// Whether the controller plugin can be used (false once it crashed or while a call of
+  /// it has not come back): STAND_UP is then refused with kPluginUnusable. Real-time safe.
+  void set_controller_usable(bool usable) noexcept { controller_usable_ = usable; }
 
   /// A fault found during the tick (plugin error, validation failure, or any other):
-  /// always acts (DAMPING; in ESTOP or DAMPING the state stays) and records an event.
+  /// always acts (DAMPING; in ESTOP, DAMPING and IDLE the state stays: IDLE's drives are
+  /// off and a fault never switches them on) and records an event.
   /// Real-time safe.
   void fault(Fault f, std::int16_t joint = -1, std::int32_t detail = 0) noexcept;
 
@@ -190,6 +197,7 @@ class SafetyMachine {
   EventRing* events_;
   State state_ = State::kIdle;
   bool armed_ = true;
+  bool controller_usable_ = true;
   std::uint64_t tick_ = 0;
   std::uint64_t entry_tick_ = 0;  // tick at which state_ was entered
   FaultMask fault_levels_ = 0;
