@@ -28,6 +28,8 @@ const char* status_name(Status status) noexcept {
       return "READ_ONLY";
     case LEGD_STATUS_INTERNAL:
       return "INTERNAL";
+    case kStatusThrew:
+      return "THREW";
     default:
       return "UNKNOWN";
   }
@@ -99,7 +101,11 @@ void ControllerInstance::configure(const std::filesystem::path& config_yaml,
 Status ControllerInstance::activate(const legd_robot_state& state) noexcept {
   if (state_ != Lifecycle::kConfigured) return LEGD_STATUS_BAD_STATE;
   if (state.joint_count != joint_count_) return LEGD_STATUS_INVALID_ARGUMENT;
-  const Status status = api_->activate(self_, &state);
+  Status status = kStatusThrew;
+  try {
+    status = api_->activate(self_, &state);
+  } catch (...) {  // an exception that crossed the C ABI: the plugin's fault, not ours
+  }
   if (status == LEGD_STATUS_OK) state_ = Lifecycle::kActive;
   return status;
 }
@@ -114,7 +120,11 @@ Status ControllerInstance::update(const legd_robot_state& state,
   if (state.joint_count != joint_count_) return LEGD_STATUS_INVALID_ARGUMENT;
 
   const auto start = std::chrono::steady_clock::now();  // vDSO clock_gettime
-  Status status = api_->update(self_, &state, &out);
+  Status status = kStatusThrew;
+  try {
+    status = api_->update(self_, &state, &out);
+  } catch (...) {  // an exception that crossed the C ABI: `out` is not to be used
+  }
   const auto stop = std::chrono::steady_clock::now();
   out.status.host_update_time_us = std::chrono::duration<double, std::micro>(stop - start).count();
   if (status == LEGD_STATUS_OK && out.joint_count != joint_count_) {
@@ -125,7 +135,11 @@ Status ControllerInstance::update(const legd_robot_state& state,
 
 Status ControllerInstance::deactivate() noexcept {
   if (state_ != Lifecycle::kActive) return LEGD_STATUS_BAD_STATE;
-  const Status status = api_->deactivate(self_);
+  Status status = kStatusThrew;
+  try {
+    status = api_->deactivate(self_);
+  } catch (...) {
+  }
   state_ = Lifecycle::kConfigured;
   return status;
 }
@@ -166,14 +180,22 @@ Status ControllerInstance::set_param(std::uint32_t index, double value) noexcept
   if (index >= params_.size()) return LEGD_STATUS_INVALID_ARGUMENT;
   const Status checked = check_value(params_[index], value);
   if (checked != LEGD_STATUS_OK) return checked;
-  return api_->param_set(self_, index, value);
+  try {
+    return api_->param_set(self_, index, value);
+  } catch (...) {
+    return kStatusThrew;
+  }
 }
 
 Status ControllerInstance::get_param(std::uint32_t index, double& value) const noexcept {
   if (state_ != Lifecycle::kConfigured && state_ != Lifecycle::kActive)
     return LEGD_STATUS_BAD_STATE;
   if (index >= params_.size()) return LEGD_STATUS_INVALID_ARGUMENT;
-  return api_->param_get(self_, index, &value);
+  try {
+    return api_->param_get(self_, index, &value);
+  } catch (...) {
+    return kStatusThrew;
+  }
 }
 
 ParamResult ControllerInstance::set_param(std::string_view name, double value) {

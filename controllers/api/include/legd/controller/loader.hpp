@@ -37,7 +37,12 @@ namespace legd::controller {
 /// A LEGD_STATUS_* value.
 using Status = std::int32_t;
 
-/// Name of a LEGD_STATUS_* value, e.g. "BAD_STATE" ("UNKNOWN" otherwise). Real-time safe.
+/// A host-side status, never a plugin's: the plugin's function let an exception out
+/// through the C ABI (a C++ plugin with a table of its own; LEGD_DEFINE_CONTROLLER_PLUGIN's
+/// functions are noexcept). The loader catches it, and the call's output is not to be used.
+inline constexpr Status kStatusThrew = 100;
+
+/// Name of a LEGD_STATUS_* value, e.g. "BAD_STATE", or "THREW" ("UNKNOWN" otherwise). Real-time safe.
 const char* status_name(Status status) noexcept;
 
 /// Load or configuration failure; the message names the plugin (file and/or name) and
