@@ -76,6 +76,7 @@ loop:
 controller:
   plugin: libimpedance_qp.so       # shared object; a bare name is searched by dlopen
   config: ../controllers/impedance_qp/impedance_qp.yaml   # the plugin's own file (opaque here), optional
+  update_budget_us: 1000           # [us] a plugin call taking longer is a fault (DAMPING at once)
 
 gains:
   # Joint PD gains of the daemon's own states, per joint kind (the joint name's suffix).
@@ -91,6 +92,7 @@ gains:
 
 lcm:
   url: "udpm://239.255.76.67:7667?ttl=0"    # LCM provider URL; ttl=0: this host only
+  remote_commands: false           # true: accept commands from other hosts (false: 127.0.0.0/8 only)
   # Telemetry channels: publish every `decimation`-th tick [ticks, >= 1].
   channels:
     LEGD_STATE: {decimation: 1}             # 400 Hz

@@ -50,7 +50,8 @@ set(legd_lcm_types
   param_get_t
   param_set_t
   param_ack_t
-  mode_command_t)
+  mode_command_t
+  can_health_t)
 # Every .lcm file here must be listed above (an unlisted one would silently not exist).
 file(GLOB legd_lcm_files RELATIVE ${CMAKE_CURRENT_SOURCE_DIR} CONFIGURE_DEPENDS *.lcm)
 foreach(file IN LISTS legd_lcm_files)

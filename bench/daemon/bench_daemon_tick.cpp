@@ -89,6 +89,23 @@ int main(int argc, char** argv) {
   figures("stand_up", standup);
   figures("stand", stand);
   figures("walk", walk);
+  // The same walk with the plugin called on this thread (no PluginRunner worker, no
+  // containment): the worker's hand-off cost is the difference, in the same run.
+  {
+    testing::DaemonSim di(cfg, plugin, plugin_cfg, true, {10'000'000, 0}, /*worker=*/false);
+    std::uint64_t ti = 1;
+    for (; ti < 40; ++ti) timed_tick(di, ti);
+    di.request(daemon::Request::kDamping);
+    timed_tick(di, ti++);
+    di.request(daemon::Request::kStandUp);
+    for (std::uint64_t k = 0; k < ticks_of(cfg.daemon.stand_up_duration + 0.5); ++k) timed_tick(di, ti++);
+    std::vector<double> walk_inline;
+    for (std::uint64_t k = 0; k < ticks_of(seconds); ++k) {
+      if (k % 20 == 0) di.request(daemon::Request::kControl, 0.1, 0.0, 0.0);
+      walk_inline.push_back(timed_tick(di, ti++));
+    }
+    figures("walk_inline", walk_inline);
+  }
   std::printf("# walk ended in %s after %.1f s; controller update (host_update_time_us) inside the tick\n",
               daemon::state_name(d.core().safety().state()), seconds);
   if (!walked) return 1;

@@ -74,6 +74,9 @@ void read_controller(const Value& v, const fs::path& dir, ControllerConfig& c) {
     if (auto f = m.optional("config")) {
       c.config = resolve(dir, f->as_string());
     }
+    if (auto b = m.optional("update_budget_us")) {
+      c.update_budget = std::chrono::microseconds(b->as_int(1, 1'000'000));
+    }
   });
 }
 
@@ -102,6 +105,7 @@ void read_lcm(const Value& v, LcmConfig& lcm) {
     if (scheme != "udpm" && scheme != "memq" && scheme != "file" && scheme != "tcpq") {
       url.fail("'" + lcm.url + "' is not an LCM URL (udpm://, memq://, file://, tcpq://)");
     }
+    if (auto r = m.optional("remote_commands")) lcm.remote_commands = r->as_bool();
     if (auto channels = m.optional("channels")) {
       channels->read_map([&](MapReader& cm) {
         for (const auto& e : cm.entries()) {

@@ -9,9 +9,9 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
 legd_add_library(daemon_app STATIC
-  SOURCES src/daemon.cpp src/telemetry.cpp src/lcm_bridge.cpp src/request_script.cpp
+  SOURCES src/daemon.cpp src/plugin_runner.cpp src/loop_watchdog.cpp src/telemetry.cpp src/lcm_bridge.cpp src/request_script.cpp
   DEPS legd::daemon_core legd::estimator legd::drivers_robot legd::drivers legd::controller_loader
-       legd::lcmtypes legd::config legd::dynamics legd::common Threads::Threads)
+       legd::lcmtypes legd::config legd::dynamics legd::common Threads::Threads PkgConfig::SYSTEMD)
 
 legd_add_executable(legd SOURCES src/main.cpp
   DEPS legd::daemon_app legd::dynamics_urdf legd::common PkgConfig::SYSTEMD)

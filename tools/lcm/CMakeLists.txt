@@ -12,7 +12,8 @@ if(TARGET legd_lcmtypes)
 
   legd_add_executable(legd-spy SOURCES src/spy_main.cpp DEPS legd::lcm_tools)
   legd_add_executable(legd-tune SOURCES src/tune_main.cpp DEPS legd::lcm_tools)
-  legd_add_executable(legd-ctl SOURCES src/ctl_main.cpp DEPS legd::lcm_tools)
+  # legd-ctl reads the controller's envelope (the header-only convention of the plugin API).
+  legd_add_executable(legd-ctl SOURCES src/ctl_main.cpp DEPS legd::lcm_tools legd::controller_api)
   legd_add_executable(legd-plot SOURCES src/plot_main.cpp src/plot_columns.cpp
                       DEPS legd::lcm_tools)
 endif()

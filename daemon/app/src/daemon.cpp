@@ -65,15 +65,19 @@ estimator::EstimatorParams estimator_params_from(const config::Config& config,
 
 DaemonCore::DaemonCore(const config::Config& config, drivers::RobotInterface& robot,
                        const dynamics::Model& model,
-                       std::unique_ptr<controller::ControllerInstance> controller)
+                       std::unique_ptr<controller::ControllerInstance> controller,
+                       const CoreOptions& options)
     : joints_(static_cast<std::uint32_t>(config.num_joints())),
       period_s_(static_cast<double>(config.loop.period().count()) * 1e-9),
       robot_(robot),
       estimator_(model, estimator_params_from(config, model)),
       safety_(safety_config(config), &events_),
       validator_(make_validator_limits(config)),
+      bus_health_(config.can.buses.size(), BusHealthPolicy{}),
       hold_(ticks_of(config.daemon.command_timeout, period_s_)),
       intake_limits_(intake_limits(config)),
+      runner_(options.plugin_budget_us > 0 ? options.plugin_budget_us : config.controller.update_budget.count(),
+              options.plugin_wait_us),
       controller_(std::move(controller)) {
   if (joints_ != estimator::kNumJoints) {
     throw std::invalid_argument("legd: the daemon's estimator needs 12 joints, the config has " +
@@ -82,6 +86,12 @@ DaemonCore::DaemonCore(const config::Config& config, drivers::RobotInterface& ro
   fault_limits_.max_reply_age_ticks = static_cast<std::uint32_t>(config.daemon.max_reply_age_ticks);
   fault_limits_.fault_status_bits = config.daemon.fault_status_bits;
   fault_limits_.overrun_limit = static_cast<std::uint32_t>(config.loop.overrun_limit);
+  fault_limits_.check_joint_limits = true;
+  for (std::size_t j = 0; j < config.drives.limits.size() && j < kScanMaxJoints; ++j) {
+    fault_limits_.position_lower[j] = config.drives.limits[j].position_lower;
+    fault_limits_.position_upper[j] = config.drives.limits[j].position_upper;
+    fault_limits_.velocity[j] = config.drives.limits[j].velocity;
+  }
 
   // Parameters: the daemon's own, then the controller's ("controller/<name>").
   params_.add({"daemon/height_offset", "m", -0.1, 0.1, 0, ParamOwner::kDaemon,
@@ -103,7 +113,9 @@ DaemonCore::DaemonCore(const config::Config& config, drivers::RobotInterface& ro
       param_defaults_.push_back(p.default_value);
       param_initial_.push_back(v);
       param_descriptions_.push_back(p.description);
+      (void)envelope_.set(p.name, v);  // envelope.* (read-only): docs/plugin-api.md
     }
+    if (!envelope_.valid()) envelope_ = {};
   }
 
   plugin_state_.period = period_s_;
@@ -113,6 +125,9 @@ DaemonCore::DaemonCore(const config::Config& config, drivers::RobotInterface& ro
 }
 
 DaemonCore::~DaemonCore() {
+  // A crashed or hung plugin: its instance (and so its library) must stay as it is, the
+  // worker may still be in its code. Leaked on purpose; the process is about to end.
+  if (runner_.busy()) (void)controller_.release();
   // Switches still in flight (the threads have stopped): delete what the rings hold.
   controller::ControllerInstance* c = nullptr;
   while (offered_.try_pop(c)) delete c;
@@ -175,7 +190,7 @@ std::unique_ptr<controller::ControllerInstance> DaemonCore::take_retired() {
 }
 
 bool DaemonCore::maybe_switch_controller(std::uint64_t tick) noexcept {
-  if (offered_.empty()) return false;
+  if (offered_.empty() || runner_.busy()) return false;
   const State state = safety_.state();
   const bool active = controller_ && controller_->state() == controller::Lifecycle::kActive;
   if (state == State::kControl && active) {
@@ -188,7 +203,7 @@ bool DaemonCore::maybe_switch_controller(std::uint64_t tick) noexcept {
   }
   controller::ControllerInstance* next = nullptr;
   if (!offered_.try_pop(next)) return false;
-  if (active) (void)controller_->deactivate();
+  if (active) (void)call_plugin(PluginCall::kDeactivate, *controller_, /*quiet=*/true);
   controller::ControllerInstance* old = controller_.release();
   controller_.reset(next);
   (void)retired_.try_push(old);  // room: one switch in flight, the main thread drains
@@ -208,10 +223,37 @@ bool DaemonCore::maybe_switch_controller(std::uint64_t tick) noexcept {
     a.utime_us = record_.utime_us;
     a.refresh = true;
     a.table_index = i;
-    a.ok = controller_->get_param(specs[i].index, a.value) == LEGD_STATUS_OK;
+    const PluginCallResult g = call_plugin(PluginCall::kGetParam, *controller_, true, specs[i].index);
+    a.ok = g.ok();
+    a.value = g.value;
     if (!acks_.try_push(a)) ++totals_.acks_dropped;
   }
   return state == State::kControl && active;
+}
+
+PluginCallResult DaemonCore::call_plugin(PluginCall kind, controller::ControllerInstance& c, bool quiet,
+                                         std::uint32_t index, double value) noexcept {
+  PluginCallResult r = runner_.call(kind, c, &plugin_state_, &out_, index, value);
+  if (r.ok() || quiet) return r;
+  // A parameter the plugin refuses is the ack's business, not a fault; a parameter call
+  // that overran, crashed or threw is one.
+  const bool param_call = kind == PluginCall::kSetParam || kind == PluginCall::kGetParam;
+  if (param_call && r.outcome == PluginOutcome::kOk && r.status != controller::kStatusThrew) return r;
+  const auto us = static_cast<std::int32_t>(std::min<std::int64_t>(r.elapsed_us, 2'000'000'000));
+  if (r.outcome == PluginOutcome::kCrashed || (r.outcome == PluginOutcome::kBusy && r.signal != 0)) {
+    ++totals_.plugin_crashes;
+    safety_.fault(Fault::kPluginCrashed, -1, r.signal);
+  } else if (r.outcome != PluginOutcome::kOk) {  // over its budget, or still not back
+    ++totals_.plugin_overruns;
+    safety_.fault(Fault::kPluginOverrun, -1, us);
+  } else if (r.status == controller::kStatusThrew) {
+    ++totals_.plugin_throws;
+    safety_.fault(Fault::kPluginThrew, -1, 0);
+  } else {
+    ++totals_.plugin_failures;
+    safety_.fault(Fault::kPluginError, -1, r.status);
+  }
+  return r;
 }
 
 void DaemonCore::begin_tick(const LoopTick& /*t*/, std::int64_t utime_us) noexcept {
@@ -254,6 +296,52 @@ void DaemonCore::read_inputs(std::uint64_t /*tick*/) noexcept {
   record_.imu_age_ticks = s.imu.age_ticks;
   record_.imu_status = s.imu.state.status;
   record_.replies_missing = totals_.replies_missing;
+}
+
+void DaemonCore::scan_buses(std::uint64_t tick, FaultScan& fs) noexcept {
+  const std::size_t n = std::min(robot_.num_buses(), BusHealthMonitor::kMaxBuses);
+  record_.num_buses = static_cast<std::uint32_t>(n);
+  for (std::size_t b = 0; b < n; ++b) {
+    const drivers::BusCounters& c = robot_.bus_counters(b);
+    bus_samples_[b] = {static_cast<std::uint8_t>(c.controller_state), c.tx_no_buffer + c.tx_would_block + c.tx_errors,
+                       c.rx_overflow + c.controller_overflow};
+    BusHealthRecord& r = record_.buses[b];
+    r.controller_state = static_cast<std::uint8_t>(c.controller_state);
+    r.tx_frames = c.tx_frames;
+    r.tx_dropped = c.tx_dropped;
+    r.tx_no_buffer = c.tx_no_buffer;
+    r.tx_would_block = c.tx_would_block;
+    r.tx_errors = c.tx_errors;
+    r.rx_frames = c.rx_frames;
+    r.rx_overflow = c.rx_overflow;
+    r.rx_error_frames = c.rx_error_frames;
+    r.rx_bad_frames = c.rx_bad_frames;
+    r.rx_errors = c.rx_errors;
+    r.bus_off = c.bus_off;
+    r.error_passive = c.error_passive;
+    r.error_warning = c.error_warning;
+    r.controller_overflow = c.controller_overflow;
+  }
+  std::span<const std::int16_t> recovered;
+  for (const BusWarning& w : bus_health_.update(tick, {bus_samples_.data(), n}, fs.faults, fs.details, recovered)) {
+    EventRecord e;
+    e.code = EventCode::kBusWarning;
+    e.severity = Severity::kWarning;
+    e.from = e.to = safety_.state();
+    e.joint = w.bus;
+    e.detail = static_cast<std::int32_t>(w.count);
+    e.aux = w.kind;
+    safety_.record(e);
+  }
+  for (const std::int16_t b : recovered) {
+    EventRecord e;
+    e.code = EventCode::kBusRecovered;
+    e.severity = Severity::kInfo;
+    e.from = e.to = safety_.state();
+    e.detail = b;
+    safety_.record(e);
+  }
+  for (std::size_t b = 0; b < n; ++b) record_.buses[b].tx_fail_run = bus_health_.tx_fail_run(b);
 }
 
 void DaemonCore::run_estimator(std::uint64_t tick) noexcept {
@@ -303,7 +391,11 @@ void DaemonCore::fill_plugin_state(std::uint64_t tick) noexcept {
     st.imu.a_I[i] = s.imu.state.linear_acceleration[i];
   }
   st.imu.age_ticks = s.imu.age_ticks;
-  st.imu.valid = s.imu.age_ticks != drivers::kNeverReceived ? 1 : 0;
+  // Usable: replied in time (as a joint must), and the IMU vouches for its readings.
+  st.imu.valid = (s.imu.age_ticks <= fault_limits_.max_reply_age_ticks &&
+                  (s.imu.state.status & (proto::imu_status::kOrientationInvalid | proto::imu_status::kSensorFault)) == 0)
+                     ? 1
+                     : 0;
 
   estimator_.fill(st.base, st.contact);
   st.contact.schedule_valid = 0;
@@ -353,7 +445,20 @@ void DaemonCore::apply_param(const IntakeRequest& r, std::uint64_t tick) noexcep
     }
   }
   a.table_index = table_index;
-  if (!found) {
+  const State now = safety_.state();
+  if (found && a.is_set && !params_settable_in(now)) {
+    // Gains change only where nothing is interpolating or latched (docs/daemon.md).
+    a.ok = false;
+    a.status = LEGD_STATUS_BAD_STATE;
+    a.refused_in_state = true;
+    a.state = now;
+    if (r.owner == ParamOwner::kDaemon) {
+      a.value = static_cast<DaemonParam>(r.param_index) == DaemonParam::kHeightOffset
+                    ? height_offset_ : static_cast<double>(hold_.timeout()) * period_s_;
+    } else if (controller_ && !runner_.busy()) {
+      a.value = call_plugin(PluginCall::kGetParam, *controller_, true, r.param_index).value;
+    }
+  } else if (!found) {
     a.ok = false;
     a.status = LEGD_STATUS_INVALID_ARGUMENT;
   } else if (r.all_params) {
@@ -367,13 +472,15 @@ void DaemonCore::apply_param(const IntakeRequest& r, std::uint64_t tick) noexcep
     a.value = which == DaemonParam::kHeightOffset ? height_offset_
                                                    : static_cast<double>(hold_.timeout()) * period_s_;
     a.ok = true;
-  } else if (controller_) {
+  } else if (controller_ && !runner_.busy()) {
     controller::Status st = LEGD_STATUS_OK;
-    if (a.is_set) st = controller_->set_param(r.param_index, r.value);
-    double v = 0.0;
-    (void)controller_->get_param(r.param_index, v);
-    a.value = v;
-    a.ok = st == LEGD_STATUS_OK;
+    if (a.is_set) {
+      const PluginCallResult c = call_plugin(PluginCall::kSetParam, *controller_, false, r.param_index, r.value);
+      st = c.outcome == PluginOutcome::kOk ? c.status : LEGD_STATUS_FAILED;
+    }
+    const PluginCallResult g = call_plugin(PluginCall::kGetParam, *controller_, false, r.param_index);
+    a.value = g.value;
+    a.ok = st == LEGD_STATUS_OK && g.outcome == PluginOutcome::kOk;
     a.status = st;
   } else {
     a.ok = false;
@@ -388,13 +495,43 @@ void DaemonCore::apply_request(const IntakeRequest& r, std::uint64_t tick) noexc
     // MODE_CONTROL carries the walking velocity, also when already in CONTROL.
     if (r.mode == static_cast<std::uint8_t>(Request::kControl) &&
         (why == Refusal::kNone || why == Refusal::kAlreadyInState)) {
-      hold_.set({r.vx, r.vy, r.yaw_rate}, tick);
+      VelocityCommand v{r.vx, r.vy, r.yaw_rate};
+      if (envelope_.valid()) clamp_command(v, r.request_id, tick);
+      hold_.set(v, tick);
     } else if (why == Refusal::kNone) {
       hold_.clear();  // any other accepted transition forgets the velocity
+    }
+    if (why == Refusal::kNone && r.mode == static_cast<std::uint8_t>(Request::kStandUp)) {
+      arming_ = true;  // the operator's decision to move: the drives may be re-armed
+      arm_until_ = tick + kArmTicks;
     }
   } else {
     apply_param(r, tick);
   }
+}
+
+void DaemonCore::clamp_command(VelocityCommand& v, std::int64_t request_id, std::uint64_t tick) noexcept {
+  const double n = controller::clamp_to_envelope(envelope_, v.vx, v.vy, v.yaw_rate);
+  if (n <= 1.0) {
+    clamping_ = false;
+    return;
+  }
+  const bool onset = !clamping_;
+  const bool changed = std::abs(n - clamp_reported_n_) > 0.1 * clamp_reported_n_ &&
+                       tick - clamp_reported_tick_ >= static_cast<std::uint64_t>(1.0 / period_s_);
+  clamping_ = true;
+  if (!onset && !changed) return;
+  clamp_reported_n_ = n;
+  clamp_reported_tick_ = tick;
+  ++totals_.commands_clamped;
+  EventRecord e;
+  e.code = EventCode::kCommandClamped;
+  e.severity = Severity::kWarning;
+  e.request = Request::kControl;
+  e.request_id = request_id;
+  e.from = e.to = safety_.state();
+  e.detail = static_cast<std::int32_t>(std::lround(std::min(n, 2.0e6) * 1000.0));
+  safety_.record(e);
 }
 
 void DaemonCore::apply_requests(std::uint64_t tick) noexcept {
@@ -415,16 +552,16 @@ void DaemonCore::choose_commands() noexcept {
       const double limit = validator_.limits().torque_limit[j];
       if (std::abs(out_.tau[j]) > limit) out_.tau[j] = std::copysign(limit, out_.tau[j]);
       if (out_.joint_mode[j] == LEGD_JOINT_MODE_IMPEDANCE) {
-        c = {proto::Mode::kJointImpedance, out_.tau[j], out_.q_des[j], out_.dq_des[j], out_.kp[j], out_.kd[j]};
+        c = {proto::Mode::kJointImpedance, out_.tau[j], out_.q_des[j], out_.dq_des[j], out_.kp[j], out_.kd[j], arming_};
       } else {
-        c = {proto::Mode::kTorque, out_.tau[j], 0.0, 0.0, 0.0, 0.0};
+        c = {proto::Mode::kTorque, out_.tau[j], 0.0, 0.0, 0.0, 0.0, arming_};
       }
     }
     return;
   }
   for (std::uint32_t j = 0; j < joints_ && j < LEGD_MAX_JOINTS; ++j) {
     const JointSetpoint& s = o.joints[j];
-    commands_[j] = {static_cast<proto::Mode>(s.mode), s.torque, s.position, s.velocity, s.kp, s.kd};
+    commands_[j] = {static_cast<proto::Mode>(s.mode), s.torque, s.position, s.velocity, s.kp, s.kd, arming_};
   }
 }
 
@@ -442,7 +579,12 @@ void DaemonCore::send_and_record(std::uint64_t tick) noexcept {
     res = robot_.send_commands({commands_.data(), joints_});
   }
   if (!res.ok()) ++totals_.commands_refused;
-  record_.commands_sent = res.ok();
+  // A set the buses did not all take (ENOBUFS, ...) was not sent, whatever was validated.
+  if (res.ok() && res.frames_sent < robot_.command_frames()) {
+    totals_.command_frames_not_sent += robot_.command_frames() - res.frames_sent;
+  }
+  record_.commands_sent = res.ok() && res.frames_sent == robot_.command_frames();
+  record_.command_frames_not_sent = totals_.command_frames_not_sent;
   const auto sent = robot_.last_commands();
   for (std::uint32_t j = 0; j < joints_ && j < sent.size(); ++j) {
     record_.cmd_mode[j] = static_cast<std::uint8_t>(sent[j].mode);
@@ -467,10 +609,33 @@ void DaemonCore::end_tick(const LoopTick& t, std::uint32_t consecutive_overruns)
   record_.skipped_periods += t.skipped;
   read_inputs(tick);
 
-  const FaultScan fs = scan_faults({ages_.data(), joints_}, {status_.data(), joints_},
-                                   consecutive_overruns, fault_limits_);
+  FaultScanExtra extra;
+  extra.q = {q_.data(), joints_};
+  extra.dq = {dq_.data(), joints_};
+  extra.imu_age_ticks = robot_.state().imu.age_ticks;
+  extra.check_imu = true;
+  FaultScan scan = scan_faults({ages_.data(), joints_}, {status_.data(), joints_},
+                               consecutive_overruns, extra, fault_limits_);
+  scan_buses(tick, scan);
+  // A drive that is not armed where it must follow (its watchdog tripped, the latch
+  // holds: docs/can-protocol.md, "Re-arm") is a drive fault, outside the arming window.
+  bool all_armed = true;
+  for (std::uint32_t j = 0; j < joints_; ++j) {
+    if (ages_[j] > fault_limits_.max_reply_age_ticks) continue;
+    if ((status_[j] & proto::drive_status::kWatchdogTripped) == 0) continue;
+    all_armed = false;
+    const State st = safety_.state();
+    const bool follows = st == State::kStandUp || st == State::kControl || st == State::kSitDown;
+    constexpr std::size_t b = fault_bit(Fault::kDriveFault);
+    if (follows && !arming_ && (scan.faults & mask(Fault::kDriveFault)) == 0) {
+      scan.faults |= mask(Fault::kDriveFault);
+      scan.details[b] = {static_cast<std::int16_t>(j), static_cast<std::int32_t>(status_[j])};
+    }
+  }
+  if (arming_ && (all_armed || tick > arm_until_)) arming_ = false;
   const State before = safety_.state();
-  safety_.begin_tick(tick, {q_.data(), joints_}, fs.faults, fs.joint, fs.detail);
+  safety_.begin_tick(tick, {q_.data(), joints_}, scan.faults, scan.details);
+  safety_.set_controller_usable(!runner_.busy());  // a late call may have come back since
   apply_requests(tick);
   if (safety_.state() == State::kStandUp && before != State::kStandUp) {
     estimator_.restart();  // a fresh start from the feet, not from lying
@@ -482,24 +647,27 @@ void DaemonCore::end_tick(const LoopTick& t, std::uint32_t consecutive_overruns)
   const bool activate_switched = maybe_switch_controller(tick);
 
   record_.controller_ran = false;
-  record_.fault_levels = fs.faults;
+  record_.fault_levels = scan.faults;
   const SafetyOutput& o = safety_.output();
   if (o.run_controller) {
-    controller::Status st = LEGD_STATUS_BAD_STATE;
-    if (controller_) {
-      st = LEGD_STATUS_OK;
+    bool ok = false;
+    if (!controller_) {
+      ++totals_.plugin_failures;
+      safety_.fault(Fault::kPluginError, -1, LEGD_STATUS_BAD_STATE);
+    } else {
+      ok = true;
       if (o.activate_controller) {
         validator_.reset({tau_.data(), joints_});
-        if (controller_->state() == controller::Lifecycle::kActive) (void)controller_->deactivate();
-        st = controller_->activate(plugin_state_);
+        if (!runner_.busy() && controller_->state() == controller::Lifecycle::kActive)
+          (void)call_plugin(PluginCall::kDeactivate, *controller_, true);
+        ok = call_plugin(PluginCall::kActivate, *controller_).ok();
       } else if (activate_switched) {
-        st = controller_->activate(plugin_state_);  // the validator keeps its history
+        ok = call_plugin(PluginCall::kActivate, *controller_).ok();  // the validator keeps its history
       }
-      if (st == LEGD_STATUS_OK) st = controller_->update(plugin_state_, out_);
+      if (ok) ok = call_plugin(PluginCall::kUpdate, *controller_).ok();
     }
-    if (st != LEGD_STATUS_OK) {
-      ++totals_.plugin_failures;
-      safety_.fault(Fault::kPluginError, -1, st);
+    if (!ok) {
+      // the fault is raised (call_plugin): DAMPING's commands go out this tick
     } else {
       const ValidationResult vr = validator_.validate(out_, {q_.data(), joints_}, {dq_.data(), joints_});
       if (!vr.ok()) {
@@ -519,10 +687,11 @@ void DaemonCore::end_tick(const LoopTick& t, std::uint32_t consecutive_overruns)
       }
     }
   }
-  if (safety_.state() != State::kControl && controller_ &&
+  if (safety_.state() != State::kControl && controller_ && !runner_.busy() &&
       controller_->state() == controller::Lifecycle::kActive) {
-    (void)controller_->deactivate();
+    (void)call_plugin(PluginCall::kDeactivate, *controller_, true);
   }
+  safety_.set_controller_usable(!runner_.busy());
   send_and_record(tick);
 }
 

@@ -1,6 +1,14 @@
 #include "legd/daemon/app/lcm_bridge.hpp"
 
+#include <dirent.h>
+#include <linux/filter.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <time.h>
+
+#include <cerrno>
+#include <cstdlib>
+#include <system_error>
 
 #include <algorithm>
 #include <chrono>
@@ -13,6 +21,7 @@
 
 #include "legd/common/logging.hpp"
 #include "legd/config/config.hpp"
+#include "legd/daemon/app/log_limiter.hpp"
 #include "legd/daemon/app/telemetry.hpp"
 #include "legd/lcm/defaults.hpp"
 
@@ -28,11 +37,73 @@ struct RawHandler {
 };
 }  // namespace
 
+void accept_only_loopback_sources(int fd) {
+  // Classic BPF on the UDP socket: SKF_NET_OFF reaches the IPv4 header, source at +12.
+  sock_filter code[] = {
+      BPF_STMT(BPF_LD | BPF_W | BPF_ABS, static_cast<std::uint32_t>(SKF_NET_OFF + 12)),
+      BPF_STMT(BPF_ALU | BPF_AND | BPF_K, 0xff000000U),
+      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, 0x7f000000U, 0, 1),
+      BPF_STMT(BPF_RET | BPF_K, 0xffffffffU),  // 127.0.0.0/8: keep
+      BPF_STMT(BPF_RET | BPF_K, 0),            // anyone else: drop
+  };
+  sock_fprog prog{static_cast<unsigned short>(sizeof code / sizeof code[0]), code};
+  if (::setsockopt(fd, SOL_SOCKET, SO_ATTACH_FILTER, &prog, sizeof prog) != 0) {
+    throw std::system_error(errno, std::generic_category(), "legd: LCM receive socket: SO_ATTACH_FILTER");
+  }
+}
+
+namespace {
+// Every UDP socket of this process bound to `port` (from /proc/self/fd).
+std::vector<int> udp_sockets_on(int port) {
+  std::vector<int> out;
+  DIR* d = ::opendir("/proc/self/fd");
+  if (d == nullptr) return out;
+  while (const dirent* e = ::readdir(d)) {
+    char* end = nullptr;
+    const long fd = std::strtol(e->d_name, &end, 10);
+    if (end == e->d_name || *end != '\0' || fd == ::dirfd(d)) continue;
+    int type = 0;
+    socklen_t len = sizeof type;
+    if (::getsockopt(static_cast<int>(fd), SOL_SOCKET, SO_TYPE, &type, &len) != 0 || type != SOCK_DGRAM) continue;
+    sockaddr_in a{};
+    socklen_t alen = sizeof a;
+    if (::getsockname(static_cast<int>(fd), reinterpret_cast<sockaddr*>(&a), &alen) != 0) continue;
+    if (a.sin_family == AF_INET && ntohs(a.sin_port) == port) out.push_back(static_cast<int>(fd));
+  }
+  ::closedir(d);
+  return out;
+}
+}  // namespace
+
+int restrict_lcm_to_this_host(lcm::LCM& lcm, int port) {
+  const std::vector<int> before = udp_sockets_on(port);
+  (void)lcm.getFileno();  // sets up LCM's receive side: its socket appears now
+  int n = 0;
+  for (int fd : udp_sockets_on(port)) {
+    if (std::find(before.begin(), before.end(), fd) != before.end()) continue;
+    accept_only_loopback_sources(fd);
+    ++n;
+  }
+  if (n == 0) {
+    throw std::runtime_error("legd: cannot find LCM's receive socket on port " + std::to_string(port) +
+                             " to take commands from this host only (set lcm.remote_commands: true to "
+                             "accept them from anywhere)");
+  }
+  return n;
+}
+
 struct LcmBridge::Impl {
   Impl(const config::Config& c) : url(c.lcm.url), rx(c.lcm.url), tx(c.lcm.url) {
     if (!rx.good() || !tx.good()) {
       throw std::runtime_error("legd: cannot initialise LCM with '" + c.lcm.url +
                                "' (is a multicast route on lo set up? see tools/netns-run)");
+    }
+    // Who may command: this host only, unless the config says otherwise (udpm only; the
+    // other providers do not take datagrams from anywhere).
+    if (!c.lcm.remote_commands && c.lcm.url.rfind("udpm://", 0) == 0) {
+      const auto colon = c.lcm.url.find(':', 7);
+      const int port = colon == std::string::npos ? 7667 : std::atoi(c.lcm.url.c_str() + colon + 1);
+      (void)restrict_lcm_to_this_host(rx, port);
     }
     auto dec = [&](const char* channel) {
       const auto it = c.lcm.decimation.find(channel);
@@ -48,6 +119,7 @@ struct LcmBridge::Impl {
     limits.max_vx = c.daemon.requests.max_vx;
     limits.max_vy = c.daemon.requests.max_vy;
     limits.max_yaw_rate = c.daemon.requests.max_yaw_rate;
+    for (const auto& b : c.can.buses) bus_names.push_back(b.name);
     info.robot_name = c.robot.urdf.stem().string();
     info.num_joints = static_cast<std::int32_t>(c.num_joints());
     info.joint_names = c.robot.joint_order;
@@ -72,6 +144,8 @@ struct LcmBridge::Impl {
   std::uint64_t last_tick = 0;
   std::int64_t last_utime = 0;
   std::int64_t next_slow_us = 0;
+  LogLimiter log_limiter;  // telemetry thread: event lines per source
+  std::vector<std::string> bus_names;
 };
 
 std::int64_t LcmBridge::now_us() noexcept {
@@ -197,17 +271,23 @@ void LcmBridge::drain_once() {
     if (r.tick % static_cast<std::uint64_t>(m.command_every) == 0) publish(ch::kCommand, to_joint_command(r));
     if (r.controller_ran && r.tick % static_cast<std::uint64_t>(m.status_every) == 0)
       publish(ch::kStatus, to_controller_status(r));
+    if (r.tick % 40 == 0) publish(ch::kCanHealth, to_can_health(r, m.bus_names));  // 10 Hz at 400 Hz
     if (r.events_dropped > m.events_dropped_seen) {  // keep sequence gaps honest
       m.event_sequence += static_cast<std::int64_t>(r.events_dropped - m.events_dropped_seen);
       m.events_dropped_seen = r.events_dropped;
     }
   }
   // Every event also goes to the log (the journal under systemd): LCM is best effort.
-  auto log_event = [](const legd_msgs::event_t& ev) {
+  // At most 5 lines a second per source; the rest are counted and said to be suppressed.
+  auto log_event = [&m](const legd_msgs::event_t& ev) {
     const auto level = ev.severity >= legd_msgs::event_t::SEVERITY_ERROR     ? spdlog::level::err
                        : ev.severity == legd_msgs::event_t::SEVERITY_WARNING ? spdlog::level::warn
                                                                               : spdlog::level::info;
-    legd::logger("event")->log(level, "{} {}: {}", ev.code, ev.source, ev.text);
+    std::uint64_t suppressed = 0;
+    if (!m.log_limiter.allow(ev.source, LogLimiter::Clock::now(), suppressed)) return;
+    auto log = legd::logger("event");
+    if (suppressed != 0) log->warn("{}: {} similar messages suppressed", ev.source, suppressed);
+    log->log(level, "{} {}: {}", ev.code, ev.source, ev.text);
   };
   EventRecord e;
   while (core_.events().try_pop(e)) {
@@ -286,7 +366,12 @@ void LcmBridge::drain_once() {
         }
       }
     }
-    if (!a.ok) ack.reason = std::string("refused by its owner: ") + controller::status_name(a.status);
+    if (a.refused_in_state) {
+      ack.reason = std::string("refused: parameter sets are not accepted in ") + state_name(a.state) +
+                   " (only in IDLE, DAMPING, CONTROL)";
+    } else if (!a.ok) {
+      ack.reason = std::string("refused by its owner: ") + controller::status_name(a.status);
+    }
     publish(ch::kParamAck, ack);
     if (a.ok && a.is_set) {  // parameter changes appear in telemetry as events
       legd_msgs::event_t ev;
@@ -321,6 +406,9 @@ void LcmBridge::telemetry_loop() {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   drain_once();  // what the last ticks left
+  impl_->log_limiter.flush([](const std::string& source, std::uint64_t n) {
+    legd::logger("event")->warn("{}: {} similar messages suppressed", source, n);
+  });
 }
 
 }  // namespace legd::daemon

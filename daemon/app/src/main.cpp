@@ -26,6 +26,7 @@
 // bad usage.
 #include <poll.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #include <pthread.h>
 #include <systemd/sd-daemon.h>
 
@@ -47,10 +48,12 @@
 #include "legd/controller/loader.hpp"
 #include "legd/daemon/app/daemon.hpp"
 #include "legd/daemon/app/lcm_bridge.hpp"
+#include "legd/daemon/app/loop_watchdog.hpp"
 #include "legd/daemon/app/request_script.hpp"
 #include "legd/daemon/histogram.hpp"
 #include "legd/daemon/loop_clock.hpp"
 #include "legd/daemon/rt_setup.hpp"
+#include "legd/drivers/bus_budget.hpp"
 #include "legd/drivers/robot_interface.hpp"
 #include "legd/drivers/socket_can_bus.hpp"
 #include "legd/dynamics/urdf.hpp"
@@ -90,6 +93,7 @@ struct Options {
   double lockstep_ms = 0.0;
   std::string requests;
   std::uint64_t ticks = 0;
+  bool allow_root = false;
 };
 
 struct RunStats {
@@ -100,6 +104,21 @@ struct RunStats {
   std::uint64_t missed = 0;
   std::uint64_t incomplete = 0;  // ticks that hit the reply deadline
 };
+
+// Flushes and stops the async logger (spdlog::shutdown) on a thread of its own; false
+// if that did not finish within `limit` (stderr not read): the caller then _Exits.
+bool drain_log(std::chrono::milliseconds limit) {
+  auto done = std::make_shared<std::atomic<bool>>(false);
+  std::thread([done] {
+    spdlog::shutdown();
+    done->store(true);
+  }).detach();
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (!done->load() && std::chrono::steady_clock::now() < end) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return done->load();
+}
 
 void figure(const char* name, double value, const char* unit) {
   std::printf("FIGURE %s %.6g %s\n", name, value, unit);
@@ -123,15 +142,25 @@ int main(int argc, char** argv) {
   app.add_option("--ticks", o.ticks, "stop after this many ticks (0: no limit)");
   app.add_option("--requests", o.requests, "scripted operator requests by tick (docs/daemon.md)")
       ->check(CLI::ExistingFile);
+  app.add_flag("--allow-root", o.allow_root, "run as root (refused otherwise: give the service CAP_SYS_NICE, "
+               "CAP_IPC_LOCK and an rtprio limit instead)");
   app.add_option("--lockstep", o.lockstep_ms,
                  "pace by the (simulated) robot: wait up to MS ms for every reply, no clock")
       ->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
 
   using namespace legd;
+  if (::geteuid() == 0 && !o.allow_root) {
+    std::fprintf(stderr,
+                 "legd: refusing to run as root: a daemon that commands motors runs as its own user "
+                 "(systemd/legd.service: User=legd with CAP_SYS_NICE, CAP_IPC_LOCK); --allow-root overrides\n");
+    return 1;
+  }
   try {
     config::Config cfg = config::load_config(o.config);
-    init_logging("legd", cfg.logging.level, o.journal);
+    // A configuration whose buses cannot carry a tick is refused before anything moves.
+    (void)drivers::check_bus_budget(cfg);
+    init_logging("legd", cfg.logging.level, o.journal, /*async=*/true);  // never waits on stderr
     auto log = logger("legd");
     if (!o.plugin.empty()) cfg.controller.plugin = o.plugin;
     if (!o.plugin_config.empty()) cfg.controller.config = o.plugin_config;
@@ -157,6 +186,7 @@ int main(int argc, char** argv) {
     for (const auto& b : cfg.can.buses) {
       drivers::SocketCanOptions so;
       so.fd = b.fd;
+      so.error_frames = true;  // bus-off, error-passive, controller overflow: docs/daemon.md
       buses.emplace_back(iface.at(b.name), so);
     }
     std::vector<drivers::CanBus*> bus_ptrs;
@@ -172,7 +202,12 @@ int main(int argc, char** argv) {
     log->info("controller {} {} from {}", ctrl->plugin().name(), ctrl->plugin().version(),
               cfg.controller.plugin.string());
 
-    daemon::DaemonCore core(cfg, robot, model, std::move(ctrl));
+    // Lock step: timing inside user-mode Linux says nothing, the plugin's budget is the wait.
+    daemon::CoreOptions core_options;
+    if (o.lockstep_ms > 0.0) {
+      core_options.plugin_budget_us = static_cast<std::int64_t>(o.lockstep_ms * 1000.0);
+    }
+    daemon::DaemonCore core(cfg, robot, model, std::move(ctrl), core_options);
     daemon::RequestScript script;
     if (!o.requests.empty()) {
       script = daemon::RequestScript::load(o.requests);
@@ -186,6 +221,7 @@ int main(int argc, char** argv) {
 
     RunStats stats;
     std::atomic<bool> rt_ready{false};
+    std::atomic<std::uint64_t> loop_progress{0};  // +1 per finished tick: the watchdog's only input
     std::string rt_report;
     bool armed = false;
     daemon::MonotonicClock clock;
@@ -197,6 +233,7 @@ int main(int argc, char** argv) {
       rt_report = r.describe();
       armed = r.may_arm(development);
       core.set_armed(armed);
+      core.start_plugin_worker();  // this thread's CPUs, one priority below it
       daemon::PeriodicLoop loop(clock, cfg.loop.period());
       rt_ready.store(true);
       std::uint64_t next_window = rate;
@@ -237,6 +274,7 @@ int main(int argc, char** argv) {
         if (!lockstep && loop.finish_tick()) ++stats.overruns;
         stats.latency.record(t.latency_ns);
         stats.duration.record(clock.now_ns() - t.wake_ns);
+        loop_progress.fetch_add(1, std::memory_order_relaxed);
         if (last_wake != 0) stats.period.record(t.wake_ns - last_wake);
         last_wake = t.wake_ns;
         if (!lockstep && t.tick >= next_window) {
@@ -260,6 +298,9 @@ int main(int argc, char** argv) {
                  "(every request but IDLE is refused)");
     }
     bridge.start();
+    daemon::LoopWatchdog watchdog(loop_progress);
+    if (watchdog.start()) log->info("systemd watchdog: WATCHDOG=1 every {} ms while the loop ticks",
+                                    watchdog.interval().count() / 1000);
     sd_notify(0, "READY=1");
     log->info("running at {} Hz on {} buses; LCM {}", cfg.loop.rate_hz, buses.size(), cfg.lcm.url);
 
@@ -293,7 +334,6 @@ int main(int argc, char** argv) {
     };
 
     const auto start = std::chrono::steady_clock::now();
-    std::uint64_t last_tick = 0;
     while (!g_stop.load()) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
       if (g_reload.exchange(false)) {
@@ -307,9 +347,6 @@ int main(int argc, char** argv) {
           log->info("controller {} switched in; the replaced instance destroyed", core.controller_name());
         }  // `old` is destroyed here, off the real-time thread
       }
-      const std::uint64_t tick = bridge.counters().last_tick.load();
-      if (tick != last_tick) sd_notify(0, "WATCHDOG=1");  // only while the loop is alive
-      last_tick = tick;
       if (o.duration > 0.0 &&
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >= o.duration) {
         g_stop.store(true);
@@ -317,6 +354,7 @@ int main(int argc, char** argv) {
     }
     sd_notify(0, "STOPPING=1");
     rt.join();
+    watchdog.stop();
     bridge.stop();
 
     const daemon::RunTotals& tot = core.totals();
@@ -343,14 +381,40 @@ int main(int argc, char** argv) {
       figure(name.c_str(), static_cast<double>(robot.rejected_total(reason)), "count");
     }
     figure("daemon.replies_missing", static_cast<double>(tot.replies_missing), "count");
+    for (std::size_t b = 0; b < buses.size(); ++b) {
+      const drivers::BusCounters& c = buses[b].counters();
+      const std::string p = "daemon.can." + cfg.can.buses[b].name + ".";
+      for (const auto& [name, v] : {std::pair{"tx_dropped", c.tx_dropped}, std::pair{"tx_no_buffer", c.tx_no_buffer},
+                                    std::pair{"rx_overflow", c.rx_overflow}, std::pair{"rx_error_frames", c.rx_error_frames},
+                                    std::pair{"bus_off", c.bus_off}, std::pair{"error_passive", c.error_passive}}) {
+        figure((p + name).c_str(), static_cast<double>(v), "count");
+      }
+    }
+    figure("daemon.command_frames_not_sent", static_cast<double>(tot.command_frames_not_sent), "count");
     figure("daemon.plugin_failures", static_cast<double>(tot.plugin_failures), "count");
     figure("daemon.validation_failures", static_cast<double>(tot.validation_failures), "count");
     figure("daemon.telemetry_dropped", static_cast<double>(tot.telemetry_dropped), "count");
     figure("daemon.lcm_published", static_cast<double>(bridge.counters().published.load()), "count");
     figure("daemon.requests_refused", static_cast<double>(bridge.counters().requests_refused.load()), "count");
     figure("daemon.controller_switches", static_cast<double>(tot.controller_switches), "count");
+    figure("daemon.plugin_overruns", static_cast<double>(tot.plugin_overruns), "count");
+    figure("daemon.plugin_crashes", static_cast<double>(tot.plugin_crashes), "count");
+    figure("daemon.plugin_throws", static_cast<double>(tot.plugin_throws), "count");
+    figure("daemon.watchdog_pets", static_cast<double>(watchdog.pets()), "count");
     std::fflush(stdout);
+    if (core.plugin_unusable()) {
+      // A crashed or hung plugin cannot be destroyed (its worker may be in its code):
+      // end here, without destructors or unloading. The drives were damped to the end.
+      std::fprintf(stderr, "legd: stopped in %s; the controller plugin %s: exiting without destroying it\n",
+                   daemon::state_name(core.safety().state()),
+                   core.plugin_runner().crash_signal() != 0 ? "crashed" : "did not return from a call");
+      std::fflush(stderr);
+      std::_Exit(1);
+    }
     log->info("stopped in {} after {} ticks", daemon::state_name(core.safety().state()), tot.ticks);
+    // The log's queue drains on its own thread; an unread stderr must not keep a stopping
+    // daemon alive past systemd's TimeoutStopSec: give it a second.
+    if (!drain_log(std::chrono::seconds(1))) std::_Exit(0);
     return 0;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "legd: %s\n", e.what());

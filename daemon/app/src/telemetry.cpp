@@ -148,6 +148,36 @@ legd_msgs::loop_timing_t to_loop_timing(const LoopTimingSummary& s, std::int64_t
   return m;
 }
 
+legd_msgs::can_health_t to_can_health(const TelemetryRecord& r, const std::vector<std::string>& names) {
+  legd_msgs::can_health_t m;
+  m.utime = r.utime_us;
+  m.tick = static_cast<std::int64_t>(r.tick);
+  const std::size_t n = std::min<std::size_t>(r.num_buses, kMaxBusRecords);
+  m.num_buses = static_cast<std::int32_t>(n);
+  const auto i64 = [](std::uint64_t v) { return static_cast<std::int64_t>(v); };
+  for (std::size_t b = 0; b < n; ++b) {
+    const BusHealthRecord& h = r.buses[b];
+    m.bus_name.push_back(b < names.size() ? names[b] : "bus" + std::to_string(b));
+    m.state.push_back(static_cast<std::int8_t>(h.controller_state));
+    m.tx_fail_run.push_back(static_cast<std::int32_t>(h.tx_fail_run));
+    m.tx_frames.push_back(i64(h.tx_frames));
+    m.tx_dropped.push_back(i64(h.tx_dropped));
+    m.tx_no_buffer.push_back(i64(h.tx_no_buffer));
+    m.tx_would_block.push_back(i64(h.tx_would_block));
+    m.tx_errors.push_back(i64(h.tx_errors));
+    m.rx_frames.push_back(i64(h.rx_frames));
+    m.rx_overflow.push_back(i64(h.rx_overflow));
+    m.rx_error_frames.push_back(i64(h.rx_error_frames));
+    m.rx_bad_frames.push_back(i64(h.rx_bad_frames));
+    m.rx_errors.push_back(i64(h.rx_errors));
+    m.bus_off.push_back(i64(h.bus_off));
+    m.error_passive.push_back(i64(h.error_passive));
+    m.error_warning.push_back(i64(h.error_warning));
+    m.controller_overflow.push_back(i64(h.controller_overflow));
+  }
+  return m;
+}
+
 legd_msgs::event_t to_event(const EventRecord& e, std::int64_t utime_us, std::int64_t sequence) {
   legd_msgs::event_t m;
   m.utime = utime_us;

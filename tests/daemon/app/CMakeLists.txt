@@ -3,17 +3,25 @@ if(NOT TARGET legd::daemon_app OR NOT TARGET legd::sim_can OR NOT TARGET impedan
   return()
 endif()
 legd_add_controller_plugin(test_plugin_hold_fault SOURCES plugins/hold_fault.cpp)
+legd_add_controller_plugin(test_plugin_misbehave SOURCES plugins/misbehave.cpp)
 
 # A test of the daemon's tick with the simulated robot (sim_harness.hpp) and both plugins.
-function(legd_daemon_sim_test name source)
-  legd_add_test(${name} SOURCES ${source}
+function(legd_daemon_sim_test name)
+  legd_add_test(${name} SOURCES ${ARGN}
     LIBS legd::daemon_app legd::sim_can legd::sim legd::dynamics_urdf legd::test_support
     LABELS daemon TIMEOUT 600)
   target_compile_definitions(${name} PRIVATE
     LEGD_TEST_IMPEDANCE_QP="$<TARGET_FILE:impedance_qp>"
-    LEGD_TEST_HOLD_FAULT="$<TARGET_FILE:test_plugin_hold_fault>")
-  add_dependencies(${name} impedance_qp test_plugin_hold_fault)
+    LEGD_TEST_HOLD_FAULT="$<TARGET_FILE:test_plugin_hold_fault>"
+    LEGD_TEST_MISBEHAVE="$<TARGET_FILE:test_plugin_misbehave>")
+  add_dependencies(${name} impedance_qp test_plugin_hold_fault test_plugin_misbehave)
 endfunction()
 
-legd_daemon_sim_test(test_daemon_sim daemon_sim_test.cpp)
+legd_daemon_sim_test(test_daemon_sim daemon_sim_test.cpp daemon_faults_test.cpp)
 legd_daemon_sim_test(test_controller_switch controller_switch_test.cpp)
+legd_daemon_sim_test(test_plugin_containment plugin_containment_test.cpp)
+
+# Who may command: the daemon's LCM socket takes datagrams from this host only.
+legd_add_test(test_lcm_sources SOURCES lcm_source_test.cpp LIBS legd::daemon_app NETNS TIMEOUT 60 LABELS daemon)
+# The systemd watchdog means "the loop is alive": a fake NOTIFY_SOCKET counts WATCHDOG=1.
+legd_add_test(test_loop_watchdog SOURCES loop_watchdog_test.cpp LIBS legd::daemon_app TIMEOUT 60 LABELS daemon)

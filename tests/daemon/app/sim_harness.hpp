@@ -4,8 +4,10 @@
 // no sockets, no LCM. Each tick: the core sends SYNC, the simulated robot steps the
 // physics one period and answers, the core collects and runs the rest of its tick.
 // Deterministic: the same commands give the same run. For tests and the tick benchmark.
+#include <atomic>
 #include <cstdio>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -24,8 +26,12 @@ namespace legd::testing {
 class DaemonSim {
  public:
   /// `plugin`: path of a controller plugin; `plugin_config` its YAML ("" for none).
+  /// The plugin runs on the daemon's plugin worker (PluginRunner), as in legd, with a
+  /// budget of `options` (default: 10 s, so that a loaded test machine, where a worker
+  /// thread without real-time priority was seen preempted for 188 ms, never makes a
+  /// healthy plugin overrun; the containment tests set their own).
   DaemonSim(const config::Config& config, const std::string& plugin, const std::string& plugin_config,
-            bool lying = true)
+            bool lying = true, daemon::CoreOptions options = {10'000'000, 0}, bool worker = true)
       : config_(config) {
     robot_ = std::make_unique<sim::SimRobot>(sim::sim_config_from(config_));
     robot_->reset(lying ? robot_->lying_state() : robot_->standing_state());
@@ -35,7 +41,18 @@ class DaemonSim {
     model_ = std::make_unique<dynamics::Model>(dynamics::model_from_urdf_file(config_.robot.urdf.string()));
     const legd_robot_info info = daemon::robot_info_from(config_);
     core_ = std::make_unique<daemon::DaemonCore>(config_, *interface_, *model_,
-                                                 controller::make_controller(plugin, plugin_config, info));
+                                                 controller::make_controller(plugin, plugin_config, info),
+                                                 options);
+    // Allocations on the plugin worker count as the tick's (the worker runs its calls).
+    core_->plugin_runner().set_worker_hooks(
+        [](void* self) { static_cast<DaemonSim*>(self)->worker_counter_.emplace(); },
+        [](void* self) {
+          auto& me = *static_cast<DaemonSim*>(self);
+          me.worker_allocations_ += me.worker_counter_->allocations();
+          me.worker_counter_.reset();
+        },
+        this);
+    if (worker) core_->start_plugin_worker();  // else: plugin calls on this thread (bench comparison)
   }
 
   double period() const { return static_cast<double>(config_.loop.period().count()) * 1e-9; }
@@ -45,6 +62,7 @@ class DaemonSim {
   void tick(std::size_t* core_allocations = nullptr) {
     daemon::LoopTick t;
     t.tick = tick_;
+    const std::size_t worker_before = worker_allocations_.load();
     {
       AllocationCounter c;
       core_->begin_tick(t, static_cast<std::int64_t>(tick_) * 2500);
@@ -54,9 +72,10 @@ class DaemonSim {
     {
       AllocationCounter c;
       core_->collect();
-      core_->end_tick(t, 0);
+      core_->end_tick(t, overruns_);
       if (core_allocations != nullptr) *core_allocations += c.allocations();
     }
+    if (core_allocations != nullptr) *core_allocations += worker_allocations_.load() - worker_before;
     ++tick_;
   }
 
@@ -126,6 +145,8 @@ class DaemonSim {
   daemon::DaemonCore& core() { return *core_; }
   sim::SimRobot& robot() { return *robot_; }
   sim_can::SimCanRobot& sim() { return *sim_; }
+  /// Both ends of every bus (the host's: the daemon's RobotInterface).
+  drivers::InMemoryBusSet& buses() { return *buses_; }
   const dynamics::Model& model() const { return *model_; }
   std::uint64_t ticks() const { return tick_; }
   std::vector<daemon::AckRecord>& acks() { return acks_; }
@@ -140,6 +161,12 @@ class DaemonSim {
   std::unique_ptr<daemon::DaemonCore> core_;
   std::uint64_t tick_ = 1;
   std::vector<daemon::AckRecord> acks_;
+  std::optional<AllocationCounter> worker_counter_;  // the worker's, inside a call
+  std::atomic<std::size_t> worker_allocations_{0};
+
+ public:
+  /// The loop's run of consecutive overruns end_tick is given (tests of the overrun fault).
+  std::uint32_t overruns_ = 0;
 };
 
 }  // namespace legd::testing

@@ -13,11 +13,13 @@
 #include "legd/lcm_tools/names.hpp"
 #include "legd/lcm_tools/session.hpp"
 #include "legd/lcm_tools/summary.hpp"
+#include "legd/controller/envelope.hpp"
 
 #include <legd/lcm/decode.hpp>
 #include <legd/lcm/defaults.hpp>
 #include <legd_msgs/event_t.hpp>
 #include <legd_msgs/mode_command_t.hpp>
+#include <legd_msgs/param_list_t.hpp>
 #include <legd_msgs/robot_state_t.hpp>
 
 #include <cctype>
@@ -107,6 +109,24 @@ class ModeWatch {
   RawSubscription events_;
 };
 
+/// The controller's envelope as the daemon's param_list_t declares it (controller/
+/// envelope.*), waited for at most `wait_s` (the daemon publishes the list at 1 Hz);
+/// nullopt if none came or the controller declares none.
+std::optional<legd::controller::Envelope> daemon_envelope(lcm::LCM& lcm, double wait_s) {
+  std::optional<legd::controller::Envelope> found;
+  bool got = false;
+  RawSubscription lists(lcm, ch::kParamList, [&](const lcm::ReceiveBuffer& b, const std::string&) {
+    legd_msgs::param_list_t list{};
+    if (!legd::msgs::try_decode(b.data, b.data_size, list)) return;
+    got = true;
+    legd::controller::Envelope e;
+    for (const auto& p : list.params) (void)e.set(p.name, p.current_value);
+    if (e.valid()) found = e;
+  });
+  handle_until(lcm, monotonic_s() + wait_s, [&] { return got; });
+  return found;
+}
+
 const char* const kUsage =
     "usage: legd-ctl [--url URL] [--wait-mode MODE [--timeout S]] COMMAND\n"
     "  damp | idle | stand | sit | estop | clear-estop\n"
@@ -174,6 +194,22 @@ int run(int argc, char** argv) {
   };
 
   std::printf("%s request_id %lld\n", mode_name(*mode).c_str(), static_cast<long long>(request_id));
+  if (walk && (vx != 0.0 || vy != 0.0 || yaw_rate != 0.0)) {
+    // The same envelope as the daemon's: a command outside it is scaled into it here, and
+    // said so; the daemon would do the same (and report it), never silently.
+    if (const auto envelope = daemon_envelope(*lcm, 1.5)) {
+      const double ask_x = vx, ask_y = vy, ask_w = yaw_rate;
+      const double n = legd::controller::clamp_to_envelope(*envelope, vx, vy, yaw_rate);
+      if (n > 1.0) {
+        std::fprintf(stderr,
+                     "legd-ctl: (vx %g, vy %g, yaw-rate %g) is outside the controller's envelope "
+                     "(n = %.2f; forward %g, backward %g, sideways %g m/s, yaw %g rad/s): sending "
+                     "(%.3f, %.3f, %.3f)\n",
+                     ask_x, ask_y, ask_w, n, envelope->vx_forward, envelope->vx_backward, envelope->vy,
+                     envelope->yaw_rate, vx, vy, yaw_rate);
+      }
+    }
+  }
   if (walk) {
     // ceil(duration / period) commands at absolute times, so the rate does not drift.
     const auto commands = static_cast<long long>(std::ceil(duration / kWalkPeriodS - 1e-9));

@@ -86,6 +86,9 @@ struct ControllerConfig {
   /// The plugin's own configuration file (resolved like `plugin`; not read here), or
   /// empty when the YAML names none.
   std::filesystem::path config;
+  /// A plugin call (update, activate, ...) that takes longer is a fault (DAMPING); the
+  /// daemon waits this long for it at most (docs/daemon.md, "Plugin containment").
+  std::chrono::microseconds update_budget{1000};
 };
 
 /// Joint-space PD gains, per joint in joint order.
@@ -101,6 +104,9 @@ struct GainsConfig {
 
 struct LcmConfig {
   std::string url;                      ///< LCM provider URL
+  /// Accept commands and parameter requests from other hosts (false: only datagrams
+  /// from 127.0.0.0/8 reach the daemon's receive socket; docs/daemon.md, "Who may command").
+  bool remote_commands = false;
   std::map<std::string, int> decimation; ///< channel -> publish every n-th tick [ticks]
 };
 

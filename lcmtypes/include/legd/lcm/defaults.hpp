@@ -41,11 +41,12 @@ inline constexpr char kParamGet[] = "LEGD_PARAM_GET";     ///< legd_msgs::param_
 inline constexpr char kParamSet[] = "LEGD_PARAM_SET";     ///< legd_msgs::param_set_t
 inline constexpr char kParamAck[] = "LEGD_PARAM_ACK";     ///< legd_msgs::param_ack_t
 inline constexpr char kMode[] = "LEGD_MODE";              ///< legd_msgs::mode_command_t
+inline constexpr char kCanHealth[] = "LEGD_CAN_HEALTH";   ///< legd_msgs::can_health_t
 
 /// Every channel above, e.g. for a logger's channel filter or a tool's listing.
-inline constexpr std::array<std::string_view, 11> kAll = {
+inline constexpr std::array<std::string_view, 12> kAll = {
     kState, kCommand, kStatus, kTiming, kEvent, kRobotInfo,
-    kParamList, kParamGet, kParamSet, kParamAck, kMode};
+    kParamList, kParamGet, kParamSet, kParamAck, kMode, kCanHealth};
 
 /// Regular expression matching every legd channel (LCM subscriptions take regexes).
 inline constexpr char kAllRegex[] = "LEGD_.*";

@@ -7,6 +7,9 @@
 //                     1  tau of joint 4 is NaN
 //                     2  tau of joint 7 is 1000 Nm (over the torque limit)
 //                     3  update returns LEGD_STATUS_FAILED
+// It declares a command envelope as the convention has it (docs/plugin-api.md,
+// "Envelope"): read-only envelope.vx_forward 0.25, vx_backward 0.15, vy 0.15 m/s,
+// yaw_rate 0.6 rad/s, for the daemon's clamp tests.
 // No configuration file (configure accepts "" or any path and reads nothing).
 #include <array>
 #include <cmath>
@@ -25,6 +28,10 @@ class HoldFault {
     n_ = info.joint_count;
     params_[0] = legd::controller::make_param_desc("fault", "-", "0 healthy, 1 NaN, 2 over limit, 3 fail",
                                                    0.0, 3.0, 0.0, LEGD_PARAM_INTEGER);
+    for (std::size_t i = 0; i < kEnvelope.size(); ++i) {
+      params_[1 + i] = legd::controller::make_param_desc(kEnvelope[i].name, kEnvelope[i].unit, "declared envelope",
+                                                         0.0, 10.0, kEnvelope[i].value, LEGD_PARAM_READ_ONLY);
+    }
   }
   Status activate(const legd_robot_state& state) noexcept {
     for (std::uint32_t i = 0; i < n_; ++i) {
@@ -49,8 +56,8 @@ class HoldFault {
   }
   Status deactivate() noexcept { return LEGD_STATUS_OK; }
   std::span<const legd_param_desc> params() const noexcept { return params_; }
-  Status param_get(std::uint32_t, double& value) const noexcept {
-    value = fault_;
+  Status param_get(std::uint32_t i, double& value) const noexcept {
+    value = i == 0 ? fault_ : kEnvelope[i - 1].value;
     return LEGD_STATUS_OK;
   }
   Status param_set(std::uint32_t, double value) noexcept {
@@ -63,7 +70,16 @@ class HoldFault {
   int fault_ = 0;
   std::array<double, LEGD_MAX_JOINTS> hold_{};
   std::array<double, LEGD_MAX_JOINTS> tau_{};
-  std::array<legd_param_desc, 1> params_{};
+  struct EnvelopeParam {
+    const char* name;
+    const char* unit;
+    double value;
+  };
+  static constexpr std::array<EnvelopeParam, 4> kEnvelope = {{{"envelope.vx_forward", "m/s", 0.25},
+                                                             {"envelope.vx_backward", "m/s", 0.15},
+                                                             {"envelope.vy", "m/s", 0.15},
+                                                             {"envelope.yaw_rate", "rad/s", 0.6}}};
+  std::array<legd_param_desc, 5> params_{};
 };
 
 }  // namespace

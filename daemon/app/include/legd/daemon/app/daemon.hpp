@@ -33,8 +33,11 @@
 #include <string>
 #include <vector>
 
+#include "legd/controller/envelope.hpp"
 #include "legd/controller/loader.hpp"
+#include "legd/daemon/app/plugin_runner.hpp"
 #include "legd/daemon/app/records.hpp"
+#include "legd/daemon/bus_health.hpp"
 #include "legd/daemon/command_hold.hpp"
 #include "legd/daemon/fault_scan.hpp"
 #include "legd/daemon/intake.hpp"
@@ -65,6 +68,21 @@ estimator::EstimatorParams estimator_params_from(const config::Config& config,
 /// The plugin's robot description from the config (URDF, joints, limits, period).
 legd_robot_info robot_info_from(const config::Config& config);
 
+/// What the program decides beyond the config (the defaults are the config's).
+struct CoreOptions {
+  /// [us] overrides controller.update_budget_us when > 0 (legd --lockstep: the lock-step
+  /// wait, since timing inside user-mode Linux says nothing; tests).
+  std::int64_t plugin_budget_us = 0;
+  /// [us] how long the tick waits for a plugin call at most; 0: the budget.
+  std::int64_t plugin_wait_us = 0;
+};
+
+/// Whether parameter sets are accepted in `s`: IDLE, DAMPING and CONTROL; not while an
+/// interpolation runs (STAND_UP, SIT_DOWN) nor in a latched ESTOP. Real-time safe.
+[[nodiscard]] constexpr bool params_settable_in(State s) noexcept {
+  return s == State::kIdle || s == State::kDamping || s == State::kControl;
+}
+
 /// Run-long sums for the summary printed at exit (RT thread writes, read after join).
 struct RunTotals {
   std::uint64_t ticks = 0;
@@ -80,6 +98,11 @@ struct RunTotals {
   std::uint64_t telemetry_dropped = 0;
   std::uint64_t acks_dropped = 0;
   std::uint64_t controller_switches = 0;
+  std::uint64_t plugin_overruns = 0;
+  std::uint64_t plugin_crashes = 0;
+  std::uint64_t plugin_throws = 0;
+  std::uint64_t command_frames_not_sent = 0;  ///< command frames the buses did not take
+  std::uint64_t commands_clamped = 0;         ///< clamp reports (not every clamped command)
 };
 
 class DaemonCore {
@@ -89,10 +112,21 @@ class DaemonCore {
   /// table from the daemon's and the controller's parameters. Throws on a bad config.
   DaemonCore(const config::Config& config, drivers::RobotInterface& robot,
              const dynamics::Model& model,
-             std::unique_ptr<controller::ControllerInstance> controller);
+             std::unique_ptr<controller::ControllerInstance> controller,
+             const CoreOptions& options = {});
   ~DaemonCore();
   DaemonCore(const DaemonCore&) = delete;
   DaemonCore& operator=(const DaemonCore&) = delete;
+
+  /// Starts the plugin's worker thread (PluginRunner::start): call it from the real-time
+  /// thread after its set-up, so the worker takes its CPUs and a priority one below it.
+  /// Until then every plugin call runs on the caller's thread, uncontained (tests that
+  /// need no containment). Not real-time safe.
+  void start_plugin_worker() { runner_.start(); }
+  /// The plugin crashed or a call of it has not come back: it can be neither called nor
+  /// destroyed; the program must end with std::_Exit (legd does). Any thread.
+  [[nodiscard]] bool plugin_unusable() const noexcept { return runner_.busy(); }
+  [[nodiscard]] PluginRunner& plugin_runner() noexcept { return runner_; }
 
   /// Drives may be armed (false after a failed real-time set-up outside a development run).
   void set_armed(bool armed) noexcept { safety_.set_armed(armed); }
@@ -159,12 +193,18 @@ class DaemonCore {
   [[nodiscard]] const estimator::StateEstimator& estimator() const noexcept { return estimator_.estimator(); }
   [[nodiscard]] const TelemetryRecord& last_record() const noexcept { return record_; }
   [[nodiscard]] const legd_robot_state& plugin_input() const noexcept { return plugin_state_; }
+  /// The controller's declared envelope (valid() false: none; the request limits apply).
+  [[nodiscard]] const controller::Envelope& envelope() const noexcept { return envelope_; }
 
  private:
   void apply_requests(std::uint64_t tick) noexcept;
   void apply_request(const IntakeRequest& r, std::uint64_t tick) noexcept;
   void apply_param(const IntakeRequest& r, std::uint64_t tick) noexcept;
+  /// Scales `v` into the envelope (valid) and reports it (kCommandClamped, see above).
+  void clamp_command(VelocityCommand& v, std::int64_t request_id, std::uint64_t tick) noexcept;
   void read_inputs(std::uint64_t tick) noexcept;
+  /// The buses' counters into the telemetry record and the health monitor's levels.
+  void scan_buses(std::uint64_t tick, FaultScan& fs) noexcept;
   void run_estimator(std::uint64_t tick) noexcept;
   void fill_plugin_state(std::uint64_t tick) noexcept;
   /// The commands to send this tick (plugin output in CONTROL, else the machine's).
@@ -173,6 +213,10 @@ class DaemonCore {
   /// Takes an offered controller if the robot is where a switch may happen; true if the
   /// new one must be activated this tick (it replaced an active one in CONTROL).
   bool maybe_switch_controller(std::uint64_t tick) noexcept;
+  /// One call into the controller, through the runner; a failure is the matching plugin
+  /// fault (DAMPING this tick) unless `quiet`. Returns the result.
+  PluginCallResult call_plugin(PluginCall kind, controller::ControllerInstance& c, bool quiet = false,
+                               std::uint32_t index = 0, double value = 0.0) noexcept;
 
   const std::uint32_t joints_;
   const double period_s_;
@@ -182,8 +226,11 @@ class DaemonCore {
   SafetyMachine safety_;
   OutputValidator validator_;
   FaultScanLimits fault_limits_;
+  BusHealthMonitor bus_health_;
+  std::array<BusSample, BusHealthMonitor::kMaxBuses> bus_samples_{};
   CommandHold hold_;
   IntakeLimits intake_limits_;
+  PluginRunner runner_;
   std::unique_ptr<controller::ControllerInstance> controller_;
   std::string controller_name_;
   // A switch: main thread -> RT (the new instance), RT -> main thread (the old one, or
@@ -217,6 +264,18 @@ class DaemonCore {
   TelemetryRecord record_{};
   RunTotals totals_;
   std::uint64_t pending_telemetry_drops_ = 0;
+  // Re-arm (docs/can-protocol.md): commands carry ARM only from an accepted STAND_UP
+  // until every drive reports armed (at most kArmTicks); outside that window a drive
+  // that reports "not armed" in STAND_UP, CONTROL or SIT_DOWN is a drive fault.
+  static constexpr std::uint64_t kArmTicks = 40;
+  bool arming_ = false;
+  std::uint64_t arm_until_ = 0;
+  // The envelope: commands outside it are scaled into it, and that is reported (on its
+  // onset, then when n changes by more than 10 %, at most once per second).
+  controller::Envelope envelope_;
+  bool clamping_ = false;
+  double clamp_reported_n_ = 0.0;
+  std::uint64_t clamp_reported_tick_ = 0;
 };
 
 }  // namespace legd::daemon

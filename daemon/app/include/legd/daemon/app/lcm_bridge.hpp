@@ -24,6 +24,10 @@
 
 #include "legd/daemon/app/daemon.hpp"
 
+namespace lcm {
+class LCM;
+}
+
 namespace legd::config {
 struct Config;
 }
@@ -38,6 +42,18 @@ struct BridgeCounters {
   std::atomic<std::uint64_t> publish_failures{0};
   std::atomic<std::uint64_t> last_tick{0};       ///< tick of the newest record drained
 };
+
+/// Attaches a socket filter to the UDP socket `fd` that passes only IPv4 datagrams from
+/// 127.0.0.0/8: what local processes send to a group routed on lo. Anything from another
+/// host (multicast or unicast to the LCM port) is dropped by the kernel, unanswered.
+/// Throws std::system_error. Not real-time safe.
+void accept_only_loopback_sources(int fd);
+
+/// The same for the receive socket of `lcm` (udpm; LCM does not hand out that socket, its
+/// getFileno() is a notify pipe): the UDP sockets bound to `port` that appear when LCM
+/// sets up its receive side. Returns how many were restricted; throws std::runtime_error
+/// when none appeared (fail closed). Call before anything else made `lcm` receive.
+int restrict_lcm_to_this_host(lcm::LCM& lcm, int port);
 
 class LcmBridge {
  public:

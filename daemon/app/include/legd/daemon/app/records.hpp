@@ -21,6 +21,17 @@
 
 namespace legd::daemon {
 
+/// One CAN bus's health in a tick: the transport's counters (since open) and the
+/// controller state its error frames reported (can_health_t).
+struct BusHealthRecord {
+  std::uint8_t controller_state = 0;  ///< 0 error-active, 1 warning, 2 passive, 3 bus-off
+  std::uint32_t tx_fail_run = 0;      ///< ticks in a row whose commands were not all sent
+  std::uint64_t tx_frames = 0, tx_dropped = 0, tx_no_buffer = 0, tx_would_block = 0, tx_errors = 0;
+  std::uint64_t rx_frames = 0, rx_overflow = 0, rx_error_frames = 0, rx_bad_frames = 0, rx_errors = 0;
+  std::uint64_t bus_off = 0, error_passive = 0, error_warning = 0, controller_overflow = 0;
+};
+inline constexpr std::size_t kMaxBusRecords = 8;
+
 /// One tick, as the telemetry thread turns it into robot_state_t, joint_command_t and
 /// controller_status_t. Per-joint arrays hold num_joints entries in joint order.
 struct TelemetryRecord {
@@ -56,7 +67,11 @@ struct TelemetryRecord {
   // ---- commands as sent (drivers' JointCommand fields) ----
   std::array<std::uint8_t, LEGD_MAX_JOINTS> cmd_mode{};
   std::array<double, LEGD_MAX_JOINTS> cmd_tau{}, cmd_q{}, cmd_dq{}, cmd_kp{}, cmd_kd{};
-  bool commands_sent = false;  ///< false: the drivers refused the set (nothing went out)
+  bool commands_sent = false;  ///< false: refused by the drivers, or not all frames left (ENOBUFS ...)
+  // ---- CAN buses ----
+  std::uint32_t num_buses = 0;
+  std::array<BusHealthRecord, kMaxBusRecords> buses{};
+  std::uint64_t command_frames_not_sent = 0;  ///< since start: command frames the buses did not take
   // ---- controller ----
   bool controller_ran = false;  ///< the plugin ran this tick (status below is its own)
   legd_controller_status status{};
@@ -82,6 +97,9 @@ struct AckRecord {
   /// of the table (nothing is published for it but the next param_list_t).
   bool refresh = false;
   std::int32_t status = 0;          ///< the owner's LEGD_STATUS_* when !ok
+  /// A set refused because of the daemon's state (not the owner's verdict): the state.
+  bool refused_in_state = false;
+  State state = State::kIdle;
   std::uint32_t table_index = 0;    ///< index into the daemon's ParamTable::all()
   double value = 0.0;               ///< value in force after handling it
 };
