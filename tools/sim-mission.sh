@@ -47,7 +47,7 @@ lcm-logger --quiet "$out/legd.lcmlog" >"$out/logger.out" 2>&1 &
 logger=$!
 pids+=("$logger")
 
-"$build/daemon/app/legd" --config "$src/config/legd.yaml" --iface-prefix vcan \
+"$build/daemon/app/legd" --allow-root --config "$src/config/legd.yaml" --iface-prefix vcan \
   --plugin "$build/controllers/impedance_qp/libimpedance_qp.so" --development-run "${pace[@]}" \
   >"$out/legd.out" 2>"$out/legd.err" &
 legd=$!

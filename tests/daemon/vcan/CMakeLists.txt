@@ -34,3 +34,10 @@ if(TARGET legd::lcm_tools AND TARGET legd-tune)
   legd_daemon_vcan_test(test_daemon_requests_vcan ${CMAKE_CURRENT_SOURCE_DIR}/requests_test.sh ${PROJECT_BINARY_DIR}
                         ${PROJECT_SOURCE_DIR})
 endif()
+
+# Issue 14 over vcan: the watchdog through a stalled log and an LCM flood, bus-off and
+# ENOBUFS through the kernel, a hung and a crashed plugin ended by SIGTERM.
+if(TARGET test_plugin_misbehave AND TARGET legd-spy AND TARGET legd-tune)
+  legd_daemon_vcan_test(test_daemon_safety_vcan ${CMAKE_CURRENT_SOURCE_DIR}/safety_test.sh ${PROJECT_BINARY_DIR}
+                        ${PROJECT_SOURCE_DIR})
+endif()

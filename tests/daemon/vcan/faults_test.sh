@@ -13,7 +13,7 @@ work=$(mktemp -d)
 trap 'kill $(jobs -p) 2>/dev/null; wait 2>/dev/null; [ -n "${LEGD_TEST_KEEP:-}" ] && echo "kept $work" || rm -rf "$work"' EXIT
 test_name=faults_test
 source "$(dirname "$0")/lib.sh"
-legd_args=(--config "$src/config/legd.yaml" --iface-prefix vcan --development-run --lockstep 500
+legd_args=(--allow-root --config "$src/config/legd.yaml" --iface-prefix vcan --development-run --lockstep 500
            --requests "$src/tests/daemon/vcan/stand_up.requests")
 
 # ---- 1. silent drive ----

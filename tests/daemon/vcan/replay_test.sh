@@ -22,7 +22,7 @@ fi
 ifaces=(vcan0=can0 vcan1=can1 vcan2=can2 vcan3=can3)
 
 run_daemon() {  # out-prefix
-  "$build/daemon/app/legd" --config "$src/config/legd.yaml" --iface-prefix vcan \
+  "$build/daemon/app/legd" --allow-root --config "$src/config/legd.yaml" --iface-prefix vcan \
     --plugin "$build/controllers/impedance_qp/libimpedance_qp.so" --development-run \
     --lockstep 500 --requests "$src/tests/daemon/vcan/stand_walk_sit.requests" --ticks "$ticks" \
     >"$1.out" 2>"$1.err" || { tail -20 "$1.err" >&2; fail "legd exited with $?"; }

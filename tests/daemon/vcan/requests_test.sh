@@ -25,7 +25,7 @@ cp "$src/controllers/impedance_qp/impedance_qp.yaml" "$work/impedance_qp.yaml"
 "$build/tools/sim_can/legd-sim" --config "$src/config/legd.yaml" --iface-prefix vcan --start lying \
   >"$work/sim.out" 2>"$work/sim.err" &
 wait_for "$work/sim.err" "legd-sim: ready"
-"$build/daemon/app/legd" --config "$src/config/legd.yaml" --iface-prefix vcan --development-run \
+"$build/daemon/app/legd" --allow-root --config "$src/config/legd.yaml" --iface-prefix vcan --development-run \
   --lockstep 500 --requests "$src/tests/daemon/vcan/stand_up.requests" \
   --plugin "$work/libimpedance_qp.so" --plugin-config "$work/impedance_qp.yaml" \
   >"$work/legd.out" 2>"$work/legd.err" &
