@@ -92,7 +92,7 @@ gains:
 
 lcm:
   url: "udpm://239.255.76.67:7667?ttl=0"    # LCM provider URL; ttl=0: this host only
-  remote_commands: false           # true: accept commands from other hosts (false: 127.0.0.0/8 only)
+  remote_commands: false           # true: accept commands from other hosts (false: this host only, via lo)
   # Telemetry channels: publish every `decimation`-th tick [ticks, >= 1].
   channels:
     LEGD_STATE: {decimation: 1}             # 400 Hz

@@ -2,6 +2,7 @@
 
 #include <dirent.h>
 #include <linux/filter.h>
+#include <net/if.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <time.h>
@@ -38,13 +39,18 @@ struct RawHandler {
 }  // namespace
 
 void accept_only_loopback_sources(int fd) {
-  // Classic BPF on the UDP socket: SKF_NET_OFF reaches the IPv4 header, source at +12.
+  // Classic BPF on the UDP socket: keep what arrived on lo. A process of this host that
+  // sends to the group routed on lo (the set-up legd needs anyway) reaches us through lo,
+  // with the source address the kernel picked (0.0.0.0 in a namespace with only lo, or
+  // another of this host's addresses); anything from another host arrives on its own
+  // interface, whatever the source says.
+  const unsigned lo = ::if_nametoindex("lo");
+  if (lo == 0) throw std::system_error(errno, std::generic_category(), "legd: if_nametoindex(lo)");
   sock_filter code[] = {
-      BPF_STMT(BPF_LD | BPF_W | BPF_ABS, static_cast<std::uint32_t>(SKF_NET_OFF + 12)),
-      BPF_STMT(BPF_ALU | BPF_AND | BPF_K, 0xff000000U),
-      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, 0x7f000000U, 0, 1),
-      BPF_STMT(BPF_RET | BPF_K, 0xffffffffU),  // 127.0.0.0/8: keep
-      BPF_STMT(BPF_RET | BPF_K, 0),            // anyone else: drop
+      BPF_STMT(BPF_LD | BPF_W | BPF_ABS, static_cast<std::uint32_t>(SKF_AD_OFF + SKF_AD_IFINDEX)),
+      BPF_JUMP(BPF_JMP | BPF_JEQ | BPF_K, lo, 0, 1),
+      BPF_STMT(BPF_RET | BPF_K, 0xffffffffU),  // arrived on lo: keep
+      BPF_STMT(BPF_RET | BPF_K, 0),            // anywhere else: drop
   };
   sock_fprog prog{static_cast<unsigned short>(sizeof code / sizeof code[0]), code};
   if (::setsockopt(fd, SOL_SOCKET, SO_ATTACH_FILTER, &prog, sizeof prog) != 0) {

@@ -104,8 +104,8 @@ struct GainsConfig {
 
 struct LcmConfig {
   std::string url;                      ///< LCM provider URL
-  /// Accept commands and parameter requests from other hosts (false: only datagrams
-  /// from 127.0.0.0/8 reach the daemon's receive socket; docs/daemon.md, "Who may command").
+  /// Accept commands and parameter requests from other hosts (false: only datagrams that
+  /// arrived on lo reach the daemon's receive socket; docs/daemon.md, "Who may command").
   bool remote_commands = false;
   std::map<std::string, int> decimation; ///< channel -> publish every n-th tick [ticks]
 };

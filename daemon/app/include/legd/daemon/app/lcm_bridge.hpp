@@ -43,10 +43,11 @@ struct BridgeCounters {
   std::atomic<std::uint64_t> last_tick{0};       ///< tick of the newest record drained
 };
 
-/// Attaches a socket filter to the UDP socket `fd` that passes only IPv4 datagrams from
-/// 127.0.0.0/8: what local processes send to a group routed on lo. Anything from another
-/// host (multicast or unicast to the LCM port) is dropped by the kernel, unanswered.
-/// Throws std::system_error. Not real-time safe.
+/// Attaches a socket filter to the UDP socket `fd` that passes only datagrams that arrived
+/// on lo: what processes of this host send to the group routed on lo. Anything from
+/// another host (multicast or unicast to the LCM port, whatever its source address) came
+/// in on another interface and is dropped by the kernel, unanswered. Throws
+/// std::system_error. Not real-time safe.
 void accept_only_loopback_sources(int fd);
 
 /// The same for the receive socket of `lcm` (udpm; LCM does not hand out that socket, its
