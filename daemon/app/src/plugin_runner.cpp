@@ -108,6 +108,10 @@ void PluginRunner::start() {
     param.sched_priority -= 1;
     (void)::pthread_setschedparam(worker_.native_handle(), SCHED_FIFO, &param);
   }
+  if (::pthread_getschedparam(worker_.native_handle(), &policy, &param) == 0) {
+    policy_ = policy;
+    priority_ = param.sched_priority;
+  }
   started_ = true;
 }
 
@@ -151,6 +155,11 @@ void PluginRunner::worker_loop() noexcept {
     }
     d.elapsed_ns = now_ns() - t0;
     if (hook_leave_ != nullptr) hook_leave_(hook_context_);
+    if (demoted_.exchange(false)) {  // back from a call that overran: our own scheduling again
+      sched_param p{};
+      p.sched_priority = priority_;
+      (void)::pthread_setschedparam(::pthread_self(), policy_, &p);
+    }
     done_ = d;
     served = seq;
     done_seq_.store(seq, std::memory_order_release);
@@ -195,6 +204,11 @@ PluginCallResult PluginRunner::call(PluginCall kind, controller::ControllerInsta
   // A completion of an earlier, late call may still be posted: drop it.
   while (::sem_trywait(&done_sem_) == 0) {
   }
+  if (demoted_.exchange(false)) {  // the late call came back before the worker saw its demotion
+    sched_param p{};
+    p.sched_priority = priority_;
+    (void)::pthread_setschedparam(worker_.native_handle(), policy_, &p);
+  }
   job_.kind = kind;
   job_.instance = &instance;
   if (state != nullptr) job_.state = *state;
@@ -229,6 +243,11 @@ PluginCallResult PluginRunner::call(PluginCall kind, controller::ControllerInsta
     r.signal = sig;
   } else {
     r.outcome = PluginOutcome::kOverrun;
+    // Not back: late or hung. A hung plugin that spins must not starve the daemon.
+    if (!demoted_.exchange(true)) {
+      sched_param idle{};
+      (void)::pthread_setschedparam(worker_.native_handle(), SCHED_IDLE, &idle);
+    }
   }
   return r;
 }

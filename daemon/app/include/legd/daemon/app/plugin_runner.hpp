@@ -23,12 +23,16 @@
 // The worker is made by start(), on the calling thread's scheduling and affinity (the
 // daemon starts it from the real-time thread after its set-up) one SCHED_FIFO priority
 // below it, so that the real-time thread wakes from its bounded wait even while a hung
-// plugin spins on the same CPU.
+// plugin spins on the same CPU. A call that does not come back by the wait deadline gets
+// its worker demoted to SCHED_IDLE (one system call, on that fault only), so a spinning
+// plugin takes only CPU time nobody else wants; a late call that does come back restores
+// the worker's own scheduling before it takes the next.
 //
 // Real-time safe: call() (no allocation, lock or log; two futex operations on the
 // semaphores, and the bounded wait), the accessors. Not real-time safe: construction,
 // start(), the destructor (joins a worker that is idle; abandons one that is not, see
 // abandoned()).
+#include <sched.h>
 #include <semaphore.h>
 
 #include <atomic>
@@ -124,6 +128,9 @@ class PluginRunner {
   std::atomic<std::int64_t> job_start_ns_{0};
   std::atomic<int> crash_signal_{0};
   std::atomic<bool> stop_{false};
+  std::atomic<bool> demoted_{false};  // SCHED_IDLE since a call overran its wait
+  int policy_ = SCHED_OTHER;          // the worker's own scheduling (set in start())
+  int priority_ = 0;
   std::thread worker_;
   bool started_ = false;
   bool abandoned_ = false;
