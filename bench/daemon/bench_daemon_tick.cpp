@@ -7,8 +7,10 @@
 //      counted), per tick, while standing and while walking in CONTROL with impedance_qp
 //      and the estimator: p50, p99, p99.9 over every tick.
 //   2. Period jitter: the same ticks driven by PeriodicLoop at the configured rate on
-//      CLOCK_MONOTONIC (SCHED_FIFO etc. as far as setup_realtime can), simulated robot
-//      included in the tick: wake-up latency and period p50, p99, p99.9, overruns.
+//      CLOCK_MONOTONIC, simulated robot included in the tick: wake-up latency and period
+//      p50, p99, p99.9, overruns.
+// Both after setup_realtime (SCHED_FIFO etc. as far as it can), as legd's RT thread; part
+// 1 walks once more with the plugin called inline (no worker) for the hand-off's cost.
 //
 //   bench_daemon_tick [SECONDS [PLUGIN_YAML]]
 //     SECONDS: of walking in part 1, and of part 2 (default 20); PLUGIN_YAML: the
@@ -67,6 +69,12 @@ int main(int argc, char** argv) {
   const std::string plugin_cfg = argc > 2 ? std::string(argv[2]) : cfg.controller.config.string();
   const auto ticks_of = [&](double s) { return static_cast<std::uint64_t>(s * cfg.loop.rate_hz); };
 
+  // The real-time set-up first, as legd's RT thread does it, so that the plugin workers
+  // (made by the DaemonSims below) are what they are in legd: SCHED_FIFO one priority
+  // below this thread, on its CPU (docs/daemon.md, "Plugin containment").
+  const daemon::RtSetupResult rt = daemon::setup_realtime(daemon::rt_options_from(cfg.loop));
+  std::printf("# real-time set-up:\n%s\n", rt.describe().c_str());
+
   // ---- 1. tick time ----
   testing::DaemonSim d(cfg, plugin, plugin_cfg);
   std::uint64_t tick = 1;
@@ -112,8 +120,6 @@ int main(int argc, char** argv) {
 
   // ---- 2. period jitter on the real clock ----
   testing::DaemonSim d2(cfg, plugin, plugin_cfg);
-  const daemon::RtSetupResult rt = daemon::setup_realtime(daemon::rt_options_from(cfg.loop));
-  std::printf("# real-time set-up:\n%s\n", rt.describe().c_str());
   daemon::MonotonicClock clock;
   daemon::PeriodicLoop loop(clock, cfg.loop.period());
   daemon::LatencyHistogram latency, period, duration;
