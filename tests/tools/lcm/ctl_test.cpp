@@ -58,6 +58,41 @@ TEST_F(LegdCtl, EachCommandSendsItsModeOnce) {
   EXPECT_NE(modes[0].request_id, modes[1].request_id);
 }
 
+// The controller's envelope (issue 11 item 2): legd-ctl reads controller/envelope.* from
+// the daemon's parameter list and scales a command outside it into it, saying so; the
+// daemon applies the same rule (legd/controller/envelope.hpp) and reports it too.
+TEST(LegdCtlEnvelope, AWalkOutsideTheEnvelopeIsScaledIntoItAndSaidSo) {
+  ASSERT_NO_FATAL_FAILURE(require_loopback_only());
+  auto params = FakeDaemon::sample_params();
+  const auto read_only = [](const char* name, double v) {
+    legd_msgs::param_desc_t p{};
+    p.name = name;
+    p.unit = "m/s";
+    p.description = "envelope";
+    p.min_value = 0.0;
+    p.max_value = 10.0;
+    p.default_value = v;
+    p.current_value = v;
+    return p;
+  };
+  params.push_back(read_only("controller/envelope.vx_forward", 0.25));
+  params.push_back(read_only("controller/envelope.vx_backward", 0.15));
+  params.push_back(read_only("controller/envelope.vy", 0.15));
+  params.push_back(read_only("controller/envelope.yaw_rate", 0.6));
+  FakeDaemon daemon(params);
+  const auto r = run_tool(LEGD_CTL_EXE, {"walk", "--vx", "0.5", "--duration", "0.2"}, std::chrono::seconds(10));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.err, HasSubstr("outside the controller's envelope (n = 2.00"));
+  daemon.wait_for([&] { return daemon.modes().size() >= 5; }, std::chrono::seconds(2));
+  const auto modes = daemon.modes();
+  ASSERT_GE(modes.size(), 5u);
+  EXPECT_DOUBLE_EQ(modes.front().vx, 0.25);
+  // Inside it: sent as asked, nothing said.
+  const auto inside = run_tool(LEGD_CTL_EXE, {"walk", "--vx", "0.2", "--duration", "0.1"}, std::chrono::seconds(10));
+  ASSERT_EQ(inside.status, 0) << inside.err;
+  EXPECT_THAT(inside.err, ::testing::Not(HasSubstr("envelope")));
+}
+
 TEST_F(LegdCtl, WalkRepeatsTheVelocitiesThenStops) {
   const auto r =
       ctl({"walk", "--vx", "0.3", "--vy", "-0.1", "--yaw-rate=0.2", "--duration", "0.5"});

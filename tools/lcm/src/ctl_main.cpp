@@ -19,6 +19,7 @@
 #include <legd/lcm/defaults.hpp>
 #include <legd_msgs/event_t.hpp>
 #include <legd_msgs/mode_command_t.hpp>
+#include <legd_msgs/param_get_t.hpp>
 #include <legd_msgs/param_list_t.hpp>
 #include <legd_msgs/robot_state_t.hpp>
 
@@ -110,9 +111,9 @@ class ModeWatch {
 };
 
 /// The controller's envelope as the daemon's param_list_t declares it (controller/
-/// envelope.*), waited for at most `wait_s` (the daemon publishes the list at 1 Hz);
-/// nullopt if none came or the controller declares none.
-std::optional<legd::controller::Envelope> daemon_envelope(lcm::LCM& lcm, double wait_s) {
+/// envelope.*): asked for (a param_get_t of all parameters) and waited for at most
+/// `wait_s`; nullopt if none came or the controller declares none.
+std::optional<legd::controller::Envelope> daemon_envelope(lcm::LCM& lcm, double wait_s, std::int64_t request_id) {
   std::optional<legd::controller::Envelope> found;
   bool got = false;
   RawSubscription lists(lcm, ch::kParamList, [&](const lcm::ReceiveBuffer& b, const std::string&) {
@@ -123,6 +124,11 @@ std::optional<legd::controller::Envelope> daemon_envelope(lcm::LCM& lcm, double 
     for (const auto& p : list.params) (void)e.set(p.name, p.current_value);
     if (e.valid()) found = e;
   });
+  legd_msgs::param_get_t all{};
+  all.utime = monotonic_us();
+  all.request_id = request_id;
+  all.name = "";
+  publish_or_throw(lcm, ch::kParamGet, all);
   handle_until(lcm, monotonic_s() + wait_s, [&] { return got; });
   return found;
 }
@@ -197,7 +203,7 @@ int run(int argc, char** argv) {
   if (walk && (vx != 0.0 || vy != 0.0 || yaw_rate != 0.0)) {
     // The same envelope as the daemon's: a command outside it is scaled into it here, and
     // said so; the daemon would do the same (and report it), never silently.
-    if (const auto envelope = daemon_envelope(*lcm, 1.5)) {
+    if (const auto envelope = daemon_envelope(*lcm, 1.5, request_id)) {
       const double ask_x = vx, ask_y = vy, ask_w = yaw_rate;
       const double n = legd::controller::clamp_to_envelope(*envelope, vx, vy, yaw_rate);
       if (n > 1.0) {
