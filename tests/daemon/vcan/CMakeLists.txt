@@ -38,6 +38,7 @@ endif()
 # Issue 14 over vcan: the watchdog through a stalled log and an LCM flood, bus-off and
 # ENOBUFS through the kernel, a hung and a crashed plugin ended by SIGTERM.
 if(TARGET test_plugin_misbehave AND TARGET legd-spy AND TARGET legd-tune)
+  legd_add_executable(legd-test-safety-helper SOURCES safety_helper.cpp DEPS legd::lcmtypes)
   legd_daemon_vcan_test(test_daemon_safety_vcan ${CMAKE_CURRENT_SOURCE_DIR}/safety_test.sh ${PROJECT_BINARY_DIR}
                         ${PROJECT_SOURCE_DIR})
 endif()
