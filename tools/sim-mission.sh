@@ -109,6 +109,10 @@ refusals() {  # LEGD_MISSION_CHECKS=1: bad requests are refused with their reaso
   log "bad parameter requests refused with their reasons; the robot stayed in CONTROL"
   echo "FIGURE mission.refusals_checked 1 bool"
 }
+# The first command only once legd listens (it logs "running at" after its LCM threads
+# started; a mode command sent before is lost, and inside user-mode Linux legd's start
+# takes seconds).
+for _ in $(seq 600); do grep -q 'running at' "$out/legd.err" 2>/dev/null && break; sleep 0.1; done
 sleep 1
 step damp --wait-mode damping --timeout 10 damp &&
   step stand --wait-mode control --timeout 60 stand &&
