@@ -4,7 +4,7 @@ torso:
   # Table 3 of the paper (carrying-weight experiment); Table 2 has z 500 / 90.
   stiffness: [1000, 800, 1000, 200, 200, 200]  # K_d [N/m x3 (world x, y, z), Nm/rad x3], [0, 1e5]
   damping: [250, 250, 250, 10, 10, 10]         # D_d [N s/m x3, Nm s/rad x3], [0, 1e4]
-  height: 0.47                                 # [m] base origin above the mean foot height, [0.2, 0.7]
+  height: 0.45                                 # [m] base origin above the mean foot height, [0.2, 0.7]
 swing:
   stiffness: [250, 250, 250]                   # K_d of a swing foot [N/m], Table 3
   damping: [20, 20, 20]                        # D_d [N s/m], Table 3
@@ -32,15 +32,56 @@ compensation:
   relatch: 0                  # re-latches after the first (0: latched once, eq. 29 as printed), [0, 10]
   relatch_delay: 1.0          # [s] after a ramp, wait this long before a re-latch window, [0, 20]
 gait:
-  period: 2.8                 # [s] one crawl cycle (four swings)
-  shift_fraction: 0.5         # of each leg's slot spent moving the COM before the swing
+  # The closed-loop static walk (controllers/locomotion, docs/controller.md "Static walk").
+  # These defaults are the ones the envelope sweep validates (docs/results.md); a change
+  # of timing, strides or envelope should be swept again (tools/scenario/scenarios/envelope_*).
+  # ---- timing ----
+  period: 2.8                 # [s] longest cycle (four swings): slow walking, [min_period, 20]
+  min_period: 1.6             # [s] shortest cycle, [0.4, period]
+  stride: 0.24                # [m] largest foot travel per cycle forward/backward; the period shrinks with speed to keep it
+  stride_lateral: 0.13        # [m] ... sideways (an ellipse with stride)
+  four_feet_fraction: 0.5     # of each leg's slot with all four feet down, [0.05, 0.9]
   step_height: 0.08           # [m] swing apex
-  min_margin: 0.03            # [m] least COM-to-edge distance of a support triangle to lift a leg
-  shift_margin: 0.04          # [m] COM-to-edge distance the COM shift aims for
-  swing_com_motion: true      # during a swing, move the COM (inside the triangle) toward the next target
-  reference_centroid: true    # footholds about the integral of the commanded velocity (no start-up lag)
-  max_catch_up: 0.25          # catching up may lengthen a step to (1 + this) v period, [0, 1]
-  max_speed: 0.15             # [m/s] commanded planar speed is clamped to this
-  max_yaw_rate: 0.5           # [rad/s]
-  foot_offset: [0.46, 0.246]  # [m] |x|, |y| of the nominal footholds, heading frame
+  # ---- balance (ZMP preview of the COM, lift-off gating) ----
+  zmp_margin: 0.06            # [m] ZMP reference inset in each support triangle
+  zmp_lead: 0.25              # of a four-feet phase: the ZMP reference is on the next triangle this early
+  zmp_delay: 0.0              # of a four-feet phase: ... and leaves the last one this late
+  zmp_about_reference: true   # ZMP points nearest the reference centroid (false: the feet's centroid)
+  zmp_smoothing: 3            # passes moving each ZMP point toward its neighbours, [0, 10]
+  lift_zmp_margin: 0.015      # [m] the plan's ZMP to the triangle edge before a lift-off
+  min_margin: 0.02            # [m] measured COM to support-triangle edge before a leg may lift
+  capture_margin: 0.0         # [m] the same for the measured capture point c + c'/omega
+  plan_tolerance: 0.02        # [m] where the plan's own margins are smaller, the measured ones may lag them by this
+  hold_dwell: 0.3             # [s] while a lift-off is held, the plan expects it this far ahead
+  emergency_margin: 0.5       # [m] capture point this far outside a swing's triangle: the swing lands now
+  plan_follow: 0.08           # [m] the COM plan is kept within this of the measured COM
+  com_height: 0.44            # [m] COM above the feet in the preview's cart-table model
+  start_time: 0.6             # [s] least four-feet phase when a walk starts from a stand
+  preview: {dt: 0.01, horizon: 1.6, q: 1.0, r: 1.0e-6}   # ZMP preview control [s, s, 1/m^2, s^6/m^2]
+  # ---- footholds ----
+  capture_gain: 1.0           # foothold shift per metre of capture-point error (measured - planned) ...
+  capture_deadband: 0.02      # [m] ... beyond this deadband
+  max_correction: 0.12        # [m] largest such shift
+  retarget_until: 0.7         # of a swing: the foothold is fixed from here on
+  max_lead: 0.1               # [m] reference centroid (integral of the command) to the feet's centroid
+  foot_offset: [0.40, 0.246]  # [m] |x|, |y| of the nominal footholds about the centroid, heading frame
   order: [LH, LF, RH, RF]     # swing order
+  square_up_threshold: 0.03   # [m] a walk from a stance this far off nominal steps in place first
+  # ---- contact ----
+  touchdown_after: 0.5        # of a swing: a measured contact from here on ends it
+  touchdown_height: 0.03      # [m] a measured contact counts within this of the expected ground
+  touchdown_depth: 0.02       # [m] with contact sensing, a swing aims this far below the expected ground
+  touchdown_speed: 0.15       # [m/s] a touch-down counts once the foot moves slower than this
+  touchdown_margin: 0.05      # [s] a late swing: the plan expects the foot down this long after its trajectory ends
+  blocked_gap: 0.01           # [m] a descending swing foot held this far above its trajectory has met the ground
+  reach_depth: 0.06           # [m] a swing that finds no ground reaches this far below its foothold
+  reach_speed: 0.2            # [m/s] ... at this speed
+  land_time: 0.12             # [s] an early (emergency) landing
+  contact_loss_ticks: 400     # a stance foot without measured contact this many ticks ...
+  loss_distance: 0.03         # [m] ... and this far off its foothold is re-placed
+  unload_time: 0.1            # [s] a foot is unloaded over this before its lift-off
+  load_time: 0.05             # [s] ... and loaded over this after its touch-down
+  # Declared command envelope (read-only parameters envelope.*; docs/plugin-api.md): a
+  # command (vx, vy, w) with sqrt((vx/Vx)^2 + (vy/Vy)^2 + (w/W)^2) > 1 is scaled into it
+  # (Vx = vx_forward or vx_backward by the sign of vx).
+  envelope: {vx_forward: 0.15, vx_backward: 0.10, vy: 0.08, yaw_rate: 0.2}   # [m/s, m/s, m/s, rad/s]

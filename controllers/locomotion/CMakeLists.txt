@@ -1,5 +1,5 @@
-# locomotion: the gait planner (crawl and stand) that whole-body controller plugins follow.
-# Eigen only; docs/controller.md ("Crawl gait").
+# locomotion: the closed-loop static walk and stand that whole-body controller plugins follow.
+# Eigen only; docs/controller.md ("Static walk").
 legd_add_library(locomotion STATIC
-  SOURCES src/gait.cpp
+  SOURCES src/geometry.cpp src/trajectory.cpp src/preview.cpp src/static_walk.cpp
   DEPS Eigen3::Eigen)

@@ -59,6 +59,15 @@ class Reader {
     if (const YAML::Node n = map[name]) out = number(n, prefix + "." + name, lo, hi, unit);
   }
 
+  void opt_int(const YAML::Node& map, const char* name, const std::string& prefix, int& out, int lo, int hi,
+               const char* unit) const {
+    if (const YAML::Node n = map[name]) {
+      const double v = number(n, prefix + "." + name, lo, hi, unit);
+      if (v != std::floor(v)) fail(n.Mark(), prefix + "." + name, "expected a whole number");
+      out = static_cast<int>(v);
+    }
+  }
+
   void opt_bool(const YAML::Node& map, const char* name, const std::string& prefix, bool& out) const {
     if (const YAML::Node n = map[name]) {
       try {
@@ -102,7 +111,7 @@ PluginConfig load_config(const std::string& path) {
   if (root.IsNull()) return c;
   r.only(root, "", {"torso", "swing", "contact", "qp", "compensation", "gait"});
   ControllerSettings& s = c.controller;
-  locomotion::GaitSettings& g = c.gait;
+  locomotion::WalkSettings& g = c.gait;
   if (const YAML::Node n = root["torso"]) {
     r.only(n, "torso", {"stiffness", "damping", "height"});
     r.opt_vec<6>(n, "stiffness", "torso", s.torso_stiffness, 0.0, 1e5, "[N/m x3, Nm/rad x3]");
@@ -147,29 +156,78 @@ PluginConfig load_config(const std::string& path) {
     latch_window_set = static_cast<bool>(n["latch_window"]);
     r.opt(n, "latch_window", "compensation", s.latch_window, 0.0, 20.0, "s");
     r.opt(n, "latch_window_stand", "compensation", s.latch_window_stand, 0.0, 20.0, "s");
-    double relatch = s.relatch;
-    r.opt(n, "relatch", "compensation", relatch, 0.0, 10.0, "(count)");
-    if (relatch != std::floor(relatch)) r.fail(n["relatch"].Mark(), "compensation.relatch", "expected a whole number");
-    s.relatch = static_cast<int>(relatch);
+    r.opt_int(n, "relatch", "compensation", s.relatch, 0, 10, "(count)");
     r.opt(n, "relatch_delay", "compensation", s.relatch_delay, 0.0, 20.0, "s");
   }
   if (const YAML::Node n = root["gait"]) {
-    r.only(n, "gait", {"period", "shift_fraction", "step_height", "min_margin", "shift_margin", "max_speed",
-                       "max_yaw_rate", "foot_offset", "order", "swing_com_motion",
-                       "reference_centroid", "max_catch_up"});
+    r.only(n, "gait", {"period", "min_period", "stride", "stride_lateral", "four_feet_fraction", "step_height", "zmp_margin",
+                       "zmp_lead", "zmp_delay", "min_margin", "capture_margin", "emergency_margin", "plan_follow", "com_height",
+                       "start_time", "preview", "capture_gain", "max_correction", "retarget_until", "max_lead",
+                       "touchdown_after", "reach_depth", "reach_speed", "land_time", "contact_loss_ticks",
+                       "foot_offset", "order", "square_up_threshold", "envelope", "zmp_about_reference",
+                       "zmp_smoothing", "lift_zmp_margin", "plan_tolerance", "hold_dwell", "capture_deadband",
+                       "touchdown_depth", "touchdown_margin", "loss_distance", "touchdown_height", "blocked_gap",
+                       "touchdown_speed", "unload_time", "load_time"});
     r.opt(n, "period", "gait", g.period, 0.4, 20.0, "s");
-    r.opt(n, "shift_fraction", "gait", g.shift_fraction, 0.05, 0.9, "");
+    r.opt(n, "min_period", "gait", g.min_period, 0.4, 20.0, "s");
+    if (g.min_period > g.period) r.fail(n.Mark(), "gait.min_period", "must not exceed gait.period");
+    r.opt(n, "stride", "gait", g.stride, 0.01, 1.0, "m");
+    r.opt(n, "stride_lateral", "gait", g.stride_lateral, 0.01, 1.0, "m");
+    r.opt(n, "four_feet_fraction", "gait", g.four_feet_fraction, 0.05, 0.9, "");
     r.opt(n, "step_height", "gait", g.step_height, 0.0, 0.25, "m");
-    r.opt(n, "min_margin", "gait", g.min_margin, 0.0, 0.2, "m");
-    r.opt(n, "shift_margin", "gait", g.shift_margin, 0.0, 0.2, "m");
-    r.opt_bool(n, "swing_com_motion", "gait", g.swing_com_motion);
-    r.opt_bool(n, "reference_centroid", "gait", g.reference_centroid);
-    r.opt(n, "max_catch_up", "gait", g.max_catch_up, 0.0, 1.0, "");
-    r.opt(n, "max_speed", "gait", g.max_speed, 0.0, 1.0, "m/s");
-    r.opt(n, "max_yaw_rate", "gait", g.max_yaw_rate, 0.0, 2.0, "rad/s");
+    r.opt(n, "zmp_margin", "gait", g.zmp_margin, 0.0, 0.2, "m");
+    r.opt(n, "zmp_lead", "gait", g.zmp_lead, 0.0, 0.9, "");
+    r.opt(n, "zmp_delay", "gait", g.zmp_delay, 0.0, 0.9, "");
+    if (g.zmp_lead + g.zmp_delay > 0.95) r.fail(n.Mark(), "gait.zmp_delay", "zmp_lead + zmp_delay must be at most 0.95");
+    r.opt_bool(n, "zmp_about_reference", "gait", g.zmp_about_reference);
+    r.opt_int(n, "zmp_smoothing", "gait", g.zmp_smoothing, 0, 10, "passes");
+    r.opt(n, "lift_zmp_margin", "gait", g.lift_zmp_margin, -0.2, 0.2, "m");
+    r.opt(n, "plan_tolerance", "gait", g.plan_tolerance, 0.0, 0.2, "m");
+    r.opt(n, "hold_dwell", "gait", g.hold_dwell, 0.0, 2.0, "s");
+    r.opt(n, "capture_deadband", "gait", g.capture_deadband, 0.0, 0.5, "m");
+    r.opt(n, "touchdown_depth", "gait", g.touchdown_depth, 0.0, 0.1, "m");
+    r.opt(n, "touchdown_margin", "gait", g.touchdown_margin, 0.0, 1.0, "s");
+    r.opt(n, "loss_distance", "gait", g.loss_distance, 0.0, 0.5, "m");
+    r.opt(n, "touchdown_height", "gait", g.touchdown_height, 0.0, 0.2, "m");
+    r.opt(n, "blocked_gap", "gait", g.blocked_gap, 0.001, 0.1, "m");
+    r.opt(n, "touchdown_speed", "gait", g.touchdown_speed, 0.01, 2.0, "m/s");
+    r.opt(n, "unload_time", "gait", g.unload_time, 0.0, 1.0, "s");
+    r.opt(n, "load_time", "gait", g.load_time, 0.0, 1.0, "s");
+    r.opt(n, "min_margin", "gait", g.min_margin, -0.2, 0.2, "m");
+    r.opt(n, "capture_margin", "gait", g.capture_margin, -0.5, 0.2, "m");
+    r.opt(n, "emergency_margin", "gait", g.emergency_margin, 0.0, 0.5, "m");
+    r.opt(n, "plan_follow", "gait", g.plan_follow, 0.01, 1.0, "m");
+    r.opt(n, "com_height", "gait", g.com_height, 0.1, 1.0, "m");
+    r.opt(n, "start_time", "gait", g.start_time, 0.0, 5.0, "s");
+    if (const YAML::Node p = n["preview"]) {
+      r.only(p, "gait.preview", {"dt", "horizon", "q", "r"});
+      r.opt(p, "dt", "gait.preview", g.preview.dt, 0.0025, 0.1, "s");
+      r.opt(p, "horizon", "gait.preview", g.preview.horizon, 0.1, 4.0, "s");
+      r.opt(p, "q", "gait.preview", g.preview.q, 1e-6, 1e6, "1/m^2");
+      r.opt(p, "r", "gait.preview", g.preview.r, 1e-12, 1.0, "s^6/m^2");
+      if (g.preview.horizon / g.preview.dt > 1024.0)
+        r.fail(p.Mark(), "gait.preview", "horizon / dt must be at most 1024 steps");
+    }
+    r.opt(n, "capture_gain", "gait", g.capture_gain, 0.0, 5.0, "");
+    r.opt(n, "max_correction", "gait", g.max_correction, 0.0, 0.5, "m");
+    r.opt(n, "retarget_until", "gait", g.retarget_until, 0.0, 1.0, "");
+    r.opt(n, "max_lead", "gait", g.max_lead, 0.0, 1.0, "m");
+    r.opt(n, "touchdown_after", "gait", g.touchdown_after, 0.0, 1.0, "");
+    r.opt(n, "reach_depth", "gait", g.reach_depth, 0.0, 0.3, "m");
+    r.opt(n, "reach_speed", "gait", g.reach_speed, 0.01, 2.0, "m/s");
+    r.opt(n, "land_time", "gait", g.land_time, 0.02, 1.0, "s");
+    r.opt_int(n, "contact_loss_ticks", "gait", g.contact_loss_ticks, 1, 400, "ticks");
+    r.opt(n, "square_up_threshold", "gait", g.square_up_threshold, 0.0, 1.0, "m");
     Eigen::Vector2d off(g.foot_offset[0], g.foot_offset[1]);
     r.opt_vec<2>(n, "foot_offset", "gait", off, 0.05, 1.0, "m");
     g.foot_offset = {off[0], off[1]};
+    if (const YAML::Node e = n["envelope"]) {
+      r.only(e, "gait.envelope", {"vx_forward", "vx_backward", "vy", "yaw_rate"});
+      r.opt(e, "vx_forward", "gait.envelope", g.vx_forward, 0.01, 2.0, "m/s");
+      r.opt(e, "vx_backward", "gait.envelope", g.vx_backward, 0.01, 2.0, "m/s");
+      r.opt(e, "vy", "gait.envelope", g.vy, 0.01, 2.0, "m/s");
+      r.opt(e, "yaw_rate", "gait.envelope", g.yaw_rate, 0.01, 3.0, "rad/s");
+    }
     if (const YAML::Node o = n["order"]) {
       static constexpr const char* names[kFeet] = {"LF", "RF", "LH", "RH"};
       if (!o.IsSequence() || o.size() != 4) r.fail(o.Mark(), "gait.order", "expected 4 legs, e.g. [LH, LF, RH, RF]");

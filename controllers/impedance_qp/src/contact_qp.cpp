@@ -213,6 +213,24 @@ const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18
     const double w = settings_.tangential_weight;
     H.noalias() += w * TAN.transpose().lazyProduct(TAN);
     g.noalias() += w * (TAN.transpose() * c);
+    // Unloading: (n . lambda_f)^2 of the feet whose load factor is below 1, in the same
+    // null space (it moves internal forces only).
+    if (settings_.unload_weight > 0.0) {
+      int slot = 0;
+      for (int f = 0; f < kFeet; ++f) {
+        if (!in_stance(stance, f)) continue;
+        const double u = 1.0 - std::clamp(loads_[static_cast<std::size_t>(f)], 0.0, 1.0);
+        if (u > 0.0) {
+          const Eigen::Matrix<double, 1, kNj> nA = n.transpose().lazyProduct(A_.middleRows<3>(3 * slot));
+          const Eigen::Matrix<double, 1, kNj> nAN = nA.lazyProduct(N);
+          const double cn = nA.dot(tau_rs) + n.dot(rho_.segment<3>(3 * slot));
+          const double wn = settings_.unload_weight * u * u;
+          H.noalias() += wn * nAN.transpose() * nAN;
+          g.noalias() += (wn * cn) * nAN.transpose();
+        }
+        ++slot;
+      }
+    }
   }
   problem_.H = H;
   problem_.g = g;
@@ -249,6 +267,7 @@ const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18
   r.active_bits = 0;
   r.active_count = 0;
   r.fallback = r.status != qp::Status::kOptimal;
+  r.relaxation = 0;
   Vec12 tau_star;
   if (!r.fallback) {
     tau_star = solver_.x();
@@ -259,10 +278,32 @@ const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18
     }
     r.active_count = std::popcount(r.active_bits);
   } else {
-    // The pre-QP controller (unconstrained minimiser, clamped): sound if not optimal.
-    Eigen::LLT<Mat12> llt(H);
-    tau_star = llt.solve(Vec12(-g));
-    tau_star = tau_star.cwiseMax(problem_.lb).cwiseMin(problem_.ub);
+    // Fall back through ever looser problems, each convex and the last always feasible:
+    // (1) no friction rows and unilateral n . lambda >= 0 instead of >= f_min (a foot that
+    // has just landed or is about to lift, where the full set can be inconsistent); (2) the
+    // torque bounds alone; (3) the pre-QP controller (unconstrained minimiser, clamped).
+    const Eigen::Matrix<double, kRowsPerFoot * kFeet, 1> lb_full = problem_.lb_in;
+    r.relaxation = 3;
+    for (int level = 1; level <= 2 && r.relaxation == 3; ++level) {
+      for (int f = 0; f < kFeet; ++f) {
+        if (!in_stance(stance, f)) continue;
+        const int r0 = kRowsPerFoot * f;
+        problem_.lb_in[r0] = level == 1 ? lb_full[r0] - settings_.min_normal_force : -qp::kInf;
+        problem_.lb_in.segment<kRowsPerFoot - 1>(r0 + 1).setConstant(-qp::kInf);
+      }
+      solver_.reset_warm_start();
+      if (solver_.solve(problem_, qp::Start::kCold) == qp::Status::kOptimal) {
+        tau_star = solver_.x();
+        r.relaxation = level;
+      }
+    }
+    problem_.lb_in = lb_full;
+    solver_.reset_warm_start();
+    if (r.relaxation == 3) {
+      Eigen::LLT<Mat12> llt(H);
+      tau_star = llt.solve(Vec12(-g));
+      tau_star = tau_star.cwiseMax(problem_.lb).cwiseMin(problem_.ub);
+    }
   }
   r.tau = tau_star + tau_s;
   r.lambda.resize(A_.rows());

@@ -10,10 +10,10 @@
 
 namespace legd::impedance_qp {
 
-Targets make_targets(const locomotion::GaitTargets& g, const Vec3& com_offset) noexcept {
+Targets make_targets(const locomotion::GaitTargets& g, const Vec3& com_offset, bool com_task) noexcept {
   Targets t;
   t.stance = g.stance;
-  t.p_WB = Vec3(g.com.x() - com_offset.x(), g.com.y() - com_offset.y(), g.com.z());
+  t.p_WB = com_task ? g.com : Vec3(g.com.x() - com_offset.x(), g.com.y() - com_offset.y(), g.com.z());
   t.v_WB = g.com_vel;
   t.a_WB = g.com_acc;
   t.R_WB = Eigen::AngleAxisd(g.yaw, Vec3::UnitZ()).toRotationMatrix();
@@ -22,6 +22,7 @@ Targets make_targets(const locomotion::GaitTargets& g, const Vec3& com_offset) n
   t.foot_vel = g.foot_vel;
   t.foot_acc = g.foot_acc;
   t.walking = g.phase != locomotion::GaitPhase::kStand;
+  t.load = g.load;
   return t;
 }
 
@@ -79,10 +80,23 @@ void WholeBodyController::set_state(const Eigen::Matrix<double, 19, 1>& q, const
     c += model_.mass[k] * (data_->p_WB[k] + data_->R_WB[k] * model_.com[k]);
   }
   p_com_ = c / model_.total_mass;
+  J_torso_ = J_base_;
+  torso_drift_ = base_drift_;
+  p_torso_ = p_WB_;
+  if (s_.com_task) {
+    // The first three rows of M are the linear momentum in base axes (v_B is the base
+    // origin's velocity in B), so J_com = R_WB M[0:3, :] / m; and m c'' = R_WB (M v' + h)[0:3]
+    // + m g, so the COM's drift (its acceleration at v' = 0) is R_WB h[0:3] / m + g.
+    const double inv_m = 1.0 / model_.total_mass;
+    J_torso_.topRows<2>() = (R_WB_ * M_.topRows<3>()).topRows<2>() * inv_m;
+    torso_drift_.head<2>() = ((R_WB_ * h_.head<3>()) * inv_m + model_.gravity).head<2>();
+    p_torso_.head<2>() = p_com_.head<2>();
+  }
 }
 
 bool WholeBodyController::compute_motion_torque(const Targets& t) noexcept {
   stance_ = t.stance;
+  qp_.set_loads(t.load);
   walking_ = t.walking;
   int k = 0, ks = 0;
   for (int f = 0; f < kFeet; ++f) k += in_stance(stance_, f) ? 3 : 0;
@@ -107,19 +121,19 @@ bool WholeBodyController::compute_motion_torque(const Targets& t) noexcept {
   const Vec18 y = pd_.solve_Mc(Vec18(pd_.project(h_) - pd_.Pdot_v()));
 
   // Torso (eq. 18), errors e = x - x_d, orientation on SO(3).
-  const Vec6 twist = J_base_ * v_;  // [d/dt p_WB; w_WB] world
-  e_b_.head<3>() = p_WB_ - t.p_WB;
+  const Vec6 twist = J_torso_ * v_;  // [d/dt p; w_WB] world (p: see p_torso_)
+  e_b_.head<3>() = p_torso_ - t.p_WB;
   e_b_.tail<3>() = orientation_error(R_WB_, t.R_WB);
   edot_b_.head<3>() = twist.head<3>() - t.v_WB;
   edot_b_.tail<3>() = twist.tail<3>() - t.w_WB;
   Vec6 xdd;
   xdd << t.a_WB, t.dw_WB;
   // Lambda_c from Jx Mc^-1 P Jx' of the projection's factors (no 18 x 18 Mc^-1 P).
-  F_b_ = impedance_force<6>(pd_.task_inverse_inertia<6>(J_base_), Vec6(J_base_ * y - base_drift_),
+  F_b_ = impedance_force<6>(pd_.task_inverse_inertia<6>(J_torso_), Vec6(J_torso_ * y - torso_drift_),
                             e_b_, edot_b_, xdd, s_.torso_stiffness, s_.torso_damping,
                             s_.lambda_damping, Lambda_b_);
   F_b_ -= compensation_wrench();  // eq. (29), sign for e = x - x_d (docs/controller.md)
-  Vec18 tau = J_base_.transpose() * F_b_;
+  Vec18 tau = J_torso_.transpose() * F_b_;
 
   // Swing feet (eq. 18 with the 3 x 18 point Jacobian), summed as in eq. (25).
   for (int f = 0; f < kFeet; ++f) {

@@ -16,7 +16,7 @@
 #include "legd/dynamics/urdf.hpp"
 #include "legd/impedance_qp/config.hpp"
 #include "legd/impedance_qp/controller.hpp"
-#include "legd/locomotion/gait.hpp"
+#include "legd/locomotion/static_walk.hpp"
 
 namespace {
 
@@ -38,7 +38,8 @@ enum Param : std::uint32_t {
   kGaitPeriod = 18,
   kSwingNullSpace = 19,
   kTorsoHeight = 20,
-  kParamCount = 21,
+  kEnvelope0 = 21,  // 4 read-only entries: vx_forward, vx_backward, vy, yaw_rate (docs/plugin-api.md)
+  kParamCount = 25,
 };
 
 class ImpedanceQp {
@@ -57,7 +58,7 @@ class ImpedanceQp {
     iq::ControllerSettings s = cfg.controller;
     for (int i = 0; i < iq::kNj; ++i) s.qp.torque_limit[i] = std::min(s.qp.torque_limit[i], info.torque_limit[i]);
     controller_ = std::make_unique<iq::WholeBodyController>(std::move(model), s);
-    gait_ = loco::CrawlGait(cfg.gait);
+    gait_ = std::make_unique<loco::StaticWalk>(cfg.gait);  // throws for inconsistent settings
     static constexpr const char* axes[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
     for (int i = 0; i < 6; ++i) {
       const bool lin = i < 3;
@@ -74,11 +75,22 @@ class ImpedanceQp {
     params_[kCompensation] = make_param_desc("compensation.enabled", "", "model-error compensation (eq. 29)", 0.0,
                                              1.0, s.compensation ? 1.0 : 0.0, LEGD_PARAM_BOOLEAN);
     params_[kStepHeight] = make_param_desc("gait.step_height", "m", "swing apex height", 0.0, 0.25, cfg.gait.step_height);
-    params_[kGaitPeriod] = make_param_desc("gait.period", "s", "crawl cycle (four swings)", 0.4, 20.0, cfg.gait.period);
+    params_[kGaitPeriod] = make_param_desc("gait.period", "s", "longest crawl cycle (four swings; >= gait.min_period)",
+                                          0.4, 20.0, cfg.gait.period);
     params_[kSwingNullSpace] = make_param_desc("qp.swing_null_space", "", "QP of eq. (38)-(39) instead of (37)", 0.0,
                                                1.0, s.swing_null_space ? 1.0 : 0.0, LEGD_PARAM_BOOLEAN);
     params_[kTorsoHeight] = make_param_desc("torso.height", "m", "base above the mean foot height", 0.2, 0.7,
                                             cfg.gait.torso_height);
+    // The gait's envelope: commands beyond it are scaled into it (the host reports the clamp).
+    const loco::WalkSettings& w = cfg.gait;
+    params_[kEnvelope0 + 0] = make_param_desc("envelope.vx_forward", "m/s", "largest forward speed", w.vx_forward,
+                                              w.vx_forward, w.vx_forward, LEGD_PARAM_READ_ONLY);
+    params_[kEnvelope0 + 1] = make_param_desc("envelope.vx_backward", "m/s", "largest backward speed (magnitude)",
+                                              w.vx_backward, w.vx_backward, w.vx_backward, LEGD_PARAM_READ_ONLY);
+    params_[kEnvelope0 + 2] = make_param_desc("envelope.vy", "m/s", "largest lateral speed", w.vy, w.vy, w.vy,
+                                              LEGD_PARAM_READ_ONLY);
+    params_[kEnvelope0 + 3] = make_param_desc("envelope.yaw_rate", "rad/s", "largest yaw rate", w.yaw_rate,
+                                              w.yaw_rate, w.yaw_rate, LEGD_PARAM_READ_ONLY);
   }
 
   Status activate(const legd_robot_state& st) noexcept {
@@ -91,7 +103,7 @@ class ImpedanceQp {
     const double yaw = std::atan2(R(1, 0), R(0, 0));
     iq::Vec3 start = controller_->p_com();
     start.z() = controller_->p_WB().z();
-    gait_.reset(time(st), feet, start, yaw);
+    gait_->reset(time(st), feet, start, yaw);
     last_t_ = time(st);
     active_ = true;
     return LEGD_STATUS_OK;
@@ -113,9 +125,21 @@ class ImpedanceQp {
     cmd.v_y = st.command.v_y;
     cmd.yaw_rate = st.command.yaw_rate;
     cmd.height_offset = st.command.height_offset;
-    const loco::GaitTargets& g = gait_.update(t, cmd, feet);
+    loco::GaitMeasurement m;
+    m.feet = feet;
+    for (int f = 0; f < iq::kFeet; ++f) m.feet_vel[static_cast<std::size_t>(f)] = c.v_foot(f);
+    m.feet_valid = true;
+    m.com = c.p_com();
+    // The COM velocity of the rigid base (the legs' own motion left out, so a swinging leg
+    // does not read as a push): v_WB + w_W x (p_com - p_WB).
+    const iq::Vec3 w_W = c.R_WB() * v_.segment<3>(3);
+    m.com_vel = c.R_WB() * v_.head<3>() + w_W.cross(c.p_com() - c.p_WB());
+    m.com_valid = true;
+    m.contact_valid = st.contact.measured_valid != 0;
+    for (int f = 0; f < iq::kFeet; ++f) m.contact[static_cast<std::size_t>(f)] = st.contact.measured[f] != 0;
+    const loco::GaitTargets& g = gait_->update(t, cmd, m);
 
-    const iq::Targets tg = iq::make_targets(g, c.p_com() - c.p_WB());
+    const iq::Targets tg = iq::make_targets(g, c.p_com() - c.p_WB(), c.settings().com_task);
     if (!c.compute_motion_torque(tg)) return LEGD_STATUS_FAILED;
     c.update_estimate(dt);
     const iq::ContactQpResult& r = c.solve_qp();
@@ -149,7 +173,11 @@ class ImpedanceQp {
     s.compensation_enabled = c.compensating() ? 1 : 0;
     // plugin_status: bits 0-3 gait phase (0 stand, 1 shift, 2 swing, 3 hold), 4-7 swing leg
     // + 1 (0: none), bit 8: QP failed and the clamped unconstrained torque was used.
-    s.plugin_status = static_cast<std::int32_t>(g.phase) | ((g.swing_leg + 1) << 4) | ((r.fallback ? 1 : 0) << 8);
+    // bits 12 + 3 f .. 14 + 3 f: the state of leg f (locomotion::LegState: 0 stance, 1 swing,
+    // 2 landing early, 3 reaching down, 4 re-placing after a lost contact).
+    std::int32_t legs = 0;
+    for (int f = 0; f < iq::kFeet; ++f) legs |= static_cast<std::int32_t>(g.leg[static_cast<std::size_t>(f)]) << (12 + 3 * f);
+    s.plugin_status = static_cast<std::int32_t>(g.phase) | ((g.swing_leg + 1) << 4) | ((r.fallback ? 1 : 0) << 8) | (r.relaxation << 9) | legs;
     return LEGD_STATUS_OK;
   }
 
@@ -165,7 +193,7 @@ class ImpedanceQp {
   Status param_get(std::uint32_t i, double& v) const noexcept {
     if (!controller_ || i >= kParamCount) return LEGD_STATUS_INVALID_ARGUMENT;
     const iq::ControllerSettings& s = controller_->settings();
-    const loco::GaitSettings& g = gait_.settings();
+    const loco::WalkSettings& g = gait_->settings();
     if (i < kTorsoKd0) v = s.torso_stiffness[i - kTorsoKp0];
     else if (i < kSwingKp) v = s.torso_damping[i - kTorsoKd0];
     else if (i == kSwingKp) v = s.swing_stiffness[0];
@@ -176,14 +204,17 @@ class ImpedanceQp {
     else if (i == kStepHeight) v = g.step_height;
     else if (i == kGaitPeriod) v = g.period;
     else if (i == kSwingNullSpace) v = s.swing_null_space ? 1.0 : 0.0;
-    else v = g.torso_height;
+    else if (i == kTorsoHeight) v = g.torso_height;
+    else v = params_[i].default_value;  // envelope (read-only)
     return LEGD_STATUS_OK;
   }
 
   Status param_set(std::uint32_t i, double v) noexcept {
     if (!controller_ || i >= kParamCount) return LEGD_STATUS_INVALID_ARGUMENT;
     iq::ControllerSettings& s = controller_->settings();
-    loco::GaitSettings& g = gait_.settings();
+    loco::WalkSettings& g = gait_->mutable_settings();
+    if (i >= kEnvelope0) return LEGD_STATUS_READ_ONLY;
+    if (i == kGaitPeriod && v < g.min_period) return LEGD_STATUS_OUT_OF_RANGE;
     if (i < kTorsoKd0) s.torso_stiffness[i - kTorsoKp0] = v;
     else if (i < kSwingKp) s.torso_damping[i - kTorsoKd0] = v;
     else if (i == kSwingKp) s.swing_stiffness.setConstant(v);
@@ -223,7 +254,7 @@ class ImpedanceQp {
   }
 
   std::unique_ptr<iq::WholeBodyController> controller_;
-  loco::CrawlGait gait_;
+  std::unique_ptr<loco::StaticWalk> gait_;
   Eigen::Matrix<double, 19, 1> q_ = Eigen::Matrix<double, 19, 1>::Zero();
   iq::Vec18 v_ = iq::Vec18::Zero();
   double last_t_ = 0.0;

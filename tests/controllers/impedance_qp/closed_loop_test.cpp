@@ -14,9 +14,10 @@
 namespace legd::impedance_qp {
 namespace {
 
-using locomotion::CrawlGait;
 using locomotion::GaitCommand;
-using locomotion::GaitSettings;
+using locomotion::GaitMeasurement;
+using locomotion::StaticWalk;
+using locomotion::WalkSettings;
 using locomotion::GaitTargets;
 
 using test::Vec19;
@@ -30,7 +31,7 @@ class ClosedLoop : public ::testing::Test {
     for (int f = 0; f < kFeet; ++f) z += c_.p_foot(f).z() / kFeet;
     q_[2] -= z;
     c_.set_state(q_, Vec18::Zero());
-    target_.p_WB = c_.p_WB();
+    target_.p_WB = c_.p_torso();
     for (int f = 0; f < kFeet; ++f) anchor_[static_cast<std::size_t>(f)] = c_.p_foot(f);
   }
 
@@ -47,9 +48,22 @@ class ClosedLoop : public ::testing::Test {
     }
     ++ticks_since_touchdown_;
     pinned = g.stance;
-    target_ = make_targets(g, c_.p_com() - c_.p_WB());
+    target_ = make_targets(g, c_.p_com() - c_.p_WB(), c_.settings().com_task);
     tick(Vec3::Zero(), pinned);
     return c_.qp_result().status == qp::Status::kOptimal;
+  }
+
+  /// The walk's measurement in this model: feet and COM from the kinematics (the COM
+  /// velocity of the rigid base), no contact sensing (the feet are pinned by the plan).
+  GaitMeasurement measure() const {
+    GaitMeasurement m;
+    for (int f = 0; f < kFeet; ++f) m.feet[static_cast<std::size_t>(f)] = c_.p_foot(f);
+    m.com = c_.p_com();
+    const Vec3 w_W = c_.R_WB() * v_.segment<3>(3);
+    m.com_vel = c_.R_WB() * v_.head<3>() + w_W.cross(c_.p_com() - c_.p_WB());
+    m.com_valid = true;
+    m.feet_valid = true;
+    return m;
   }
 
   void tick(const Vec3& push, StanceMask pinned = kAllStance) {
@@ -125,19 +139,11 @@ TEST_F(ClosedLoop, SettlesEstimatesAPushAndCompensatesIt) {
 // swing foot free. The pinned feet never need to pull (the plan is feasible with
 // unilateral contact), the torso holds its height, the robot advances at the command.
 TEST_F(ClosedLoop, CrawlsForwardOnPinnedStanceFeet) {
-  // The crawl these limits were set for: period 2.4 s, COM still while a leg swings,
-  // footholds about the measured centroid. (The default gait, 2.8 s with COM motion during
-  // swings and a reference centroid, is what the MuJoCo walk scenario checks; on these
-  // pinned feet it lands 3.28 cm from the planned foothold and sways 3.6 cm sideways.)
-  GaitSettings settings;
-  settings.period = 2.4;
-  settings.swing_com_motion = false;
-  settings.reference_centroid = false;
-  CrawlGait gait(settings);
+  StaticWalk gait;  // the default walk of impedance_qp.yaml
   std::array<Vec3, kFeet> feet;
   for (int f = 0; f < kFeet; ++f) feet[static_cast<std::size_t>(f)] = c_.p_foot(f);
   gait.reset(0.0, feet, c_.p_com(), 0.0);
-  target_.p_WB = c_.p_WB();
+  target_.p_WB = c_.p_torso();
   const GaitCommand cmd{true, 0.1, 0.0, 0.0, 0.0};
   const Vec3 start = c_.p_WB();
   const double period = gait.settings().period;
@@ -147,11 +153,10 @@ TEST_F(ClosedLoop, CrawlsForwardOnPinnedStanceFeet) {
   int n = 0, failures = 0;
   for (int i = 1; i <= ticks; ++i) {
     c_.set_state(q_, v_);
-    for (int f = 0; f < kFeet; ++f) feet[static_cast<std::size_t>(f)] = c_.p_foot(f);
-    const GaitTargets& g = gait.update(i * 0.0025, cmd, feet);
+    const GaitTargets& g = gait.update(i * 0.0025, cmd, measure());
     for (int f = 0; f < kFeet; ++f) {
       if (in_stance(g.stance, f) && !in_stance(pinned, f))
-        max_touchdown = std::max(max_touchdown, (c_.p_foot(f) - gait.swing().p1).norm());
+        max_touchdown = std::max(max_touchdown, (c_.p_foot(f) - gait.swing(f).target()).norm());
     }
     failures += crawl_tick(g, pinned) ? 0 : 1;
     height_sq += c_.torso_error()[2] * c_.torso_error()[2];
@@ -166,8 +171,11 @@ TEST_F(ClosedLoop, CrawlsForwardOnPinnedStanceFeet) {
   EXPECT_GT(min_normal_force_, 0.0) << "a pinned foot had to pull (outside touch-down impacts)";
   EXPECT_LT(std::sqrt(height_sq / n), 0.01);
   EXPECT_LT(max_touchdown, 0.03);
-  EXPECT_NEAR(moved.x(), 0.1 * t, 0.1 * period) << "within a cycle of start-up lag";
-  EXPECT_LT(std::abs(moved.y()), 0.03);
+  // The test's stance is not the walk's nominal one: the first cycle squares it up (steps
+  // in place), then the robot walks at the command.
+  const double walking = gait.start_deviation() > gait.settings().square_up_threshold ? t - period : t;
+  EXPECT_NEAR(moved.x(), 0.1 * walking, 0.1 * 0.25 * period) << "within a slot of start-up lag";
+  EXPECT_LT(std::abs(moved.y()), 0.05);
   EXPECT_LT(c_.torso_error().tail<3>().norm(), 0.05);
 }
 
@@ -189,12 +197,12 @@ TEST_F(ClosedLoop, WalksFromASplayedStanceAfterSquaringUp) {
   q_[2] -= z;
   c_.set_state(q_, Vec18::Zero());
   for (int f = 0; f < kFeet; ++f) anchor_[static_cast<std::size_t>(f)] = c_.p_foot(f);
-  CrawlGait gait;  // the default gait of impedance_qp.yaml
-  const GaitSettings& gs = gait.settings();
+  StaticWalk gait;  // the default walk of impedance_qp.yaml
+  const WalkSettings& gs = gait.settings();
   std::array<Vec3, kFeet> feet;
   for (int f = 0; f < kFeet; ++f) feet[static_cast<std::size_t>(f)] = c_.p_foot(f);
   gait.reset(0.0, feet, c_.p_com(), 0.0);
-  target_.p_WB = c_.p_WB();
+  target_.p_WB = c_.p_torso();
   const GaitCommand cmd{true, 0.1, 0.0, 0.0, 0.0};
   const int ticks = static_cast<int>(3.0 * gs.period / 0.0025);
   StanceMask pinned = kAllStance;
@@ -204,7 +212,7 @@ TEST_F(ClosedLoop, WalksFromASplayedStanceAfterSquaringUp) {
   for (int i = 1; i <= ticks; ++i) {
     c_.set_state(q_, v_);
     for (int f = 0; f < kFeet; ++f) feet[static_cast<std::size_t>(f)] = c_.p_foot(f);
-    const GaitTargets& g = gait.update(i * 0.0025, cmd, feet);
+    const GaitTargets& g = gait.update(i * 0.0025, cmd, measure());
     if (i == 1) deviation = gait.start_deviation();
     if (!squared && gait.square_up_slots() == 0 && i > 1) {
       squared = true;

@@ -50,7 +50,7 @@ class Qp : public ::testing::Test {
   }
   Targets hold() const {
     Targets t;
-    t.p_WB = c_.p_WB();
+    t.p_WB = c_.p_torso();
     t.R_WB = c_.R_WB();
     for (int f = 0; f < kFeet; ++f) t.foot[static_cast<std::size_t>(f)] = c_.p_foot(f);
     return t;

@@ -12,24 +12,24 @@
 #include <string>
 
 #include "legd/impedance_qp/config.hpp"
-#include "legd/locomotion/gait.hpp"
+#include "legd/locomotion/static_walk.hpp"
 #include "legd/testing/alloc_counter.hpp"
 #include "test_util.hpp"
 
 namespace legd::impedance_qp {
 namespace {
 
-using locomotion::CrawlGait;
 using locomotion::GaitCommand;
 using locomotion::GaitPhase;
-using locomotion::GaitSettings;
+using locomotion::GaitMeasurement;
+using locomotion::StaticWalk;
 using locomotion::GaitTargets;
 
 using test::Vec19;
 
 TEST(Controller, OneTickAllocatesNothing) {
   WholeBodyController c(test::anymal(), ControllerSettings{});
-  CrawlGait gait;
+  StaticWalk gait;
   Vec19 q = test::stance_q(0.5);
   Vec18 v = Vec18::Zero();
   c.set_state(q, v);
@@ -46,8 +46,14 @@ TEST(Controller, OneTickAllocatesNothing) {
     if (i == 450) c.settings().swing_null_space = true;
     legd::testing::AllocationCounter counter;
     c.set_state(q, v);
-    for (int f = 0; f < kFeet; ++f) feet[static_cast<std::size_t>(f)] = c.p_foot(f);
-    const GaitTargets& g = gait.update(i * 0.0025, cmd, feet);
+    GaitMeasurement m;
+    for (int f = 0; f < kFeet; ++f) m.feet[static_cast<std::size_t>(f)] = c.p_foot(f);
+    m.com = c.p_com();
+    m.com_valid = true;
+    m.feet_valid = true;
+    m.contact_valid = true;
+    m.contact.fill(i % 7 != 0);  // contact coming and going: touch-downs, losses
+    const GaitTargets& g = gait.update(i * 0.0025, cmd, m);
     Targets t;
     t.stance = g.stance;
     t.p_WB = g.com;
@@ -71,7 +77,7 @@ TEST(Controller, StandingAtTheTargetCarriesTheWeight) {
   q[2] -= z;
   Targets t;
   c.set_state(q, Vec18::Zero());
-  t.p_WB = c.p_WB();
+  t.p_WB = c.p_torso();
   ASSERT_TRUE(c.update(q, Vec18::Zero(), t, 0.0025));
   const ContactQpResult& r = c.qp_result();
   ASSERT_EQ(r.status, qp::Status::kOptimal);
@@ -97,7 +103,7 @@ TEST(Controller, DisturbanceEstimateIsStiffnessTimesErrorAndCompensationLatchesI
   Vec19 q = test::stance_q(0.5);
   c.set_state(q, Vec18::Zero());
   Targets t;
-  t.p_WB = c.p_WB() + Vec3(0.0, 0.0, 0.02);  // 2 cm too low: an unmodelled load pushes down
+  t.p_WB = c.p_torso() + Vec3(0.0, 0.0, 0.02);  // 2 cm too low: an unmodelled load pushes down
   for (int i = 0; i < 400; ++i) ASSERT_TRUE(c.update(q, Vec18::Zero(), t, 0.0025));
   const double expected = c.settings().torso_stiffness[2] * -0.02;  // K_d e, e = x - x_d
   EXPECT_NEAR(c.disturbance()[2], expected, 1e-6 * std::abs(expected));
@@ -122,7 +128,7 @@ class CompensationLatch : public ::testing::Test {
 
   CompensationLatch() : c_(test::anymal(), settings()), q_(test::stance_q(0.5)) {
     c_.set_state(q_, Vec18::Zero());
-    p0_ = c_.p_WB();
+    p0_ = c_.p_torso();
   }
 
   static ControllerSettings settings() {
@@ -286,10 +292,10 @@ TEST_F(CompensationLatch, ReLatchAveragesTheWholeEstimateAgainThenHolds) {
 TEST(Controller, TargetsAreWalkingUnlessTheGaitStands) {
   GaitTargets g;
   g.phase = GaitPhase::kStand;
-  EXPECT_FALSE(make_targets(g, Vec3::Zero()).walking);
+  EXPECT_FALSE(make_targets(g, Vec3::Zero(), true).walking);
   for (GaitPhase p : {GaitPhase::kShift, GaitPhase::kSwing, GaitPhase::kHold}) {
     g.phase = p;
-    EXPECT_TRUE(make_targets(g, Vec3::Zero()).walking);
+    EXPECT_TRUE(make_targets(g, Vec3::Zero(), true).walking);
   }
 }
 

@@ -83,8 +83,8 @@ TEST_F(Impedance, LambdaIsSymmetricPositiveDefinite) {
       const Mat6& L = c_.torso_lambda();
       EXPECT_LT((L - L.transpose()).norm(), 1e-9 * L.norm());
       EXPECT_GT(Eigen::SelfAdjointEigenSolver<Mat6>(L).eigenvalues().minCoeff(), 1e-6);
-      // It is the inverse of Jb Mc^-1 P Jb'.
-      const Mat6 inv = c_.J_base() * c_.projection().Mc_inv_P() * c_.J_base().transpose();
+      // It is the inverse of Jx Mc^-1 P Jx' (Jx: the torso task, COM rows for x, y)..
+      const Mat6 inv = c_.J_torso() * c_.projection().Mc_inv_P() * c_.J_torso().transpose();
       EXPECT_LT((L * inv - Mat6::Identity()).norm(), 1e-6);
     }
   }
@@ -107,7 +107,7 @@ TEST_F(Impedance, TorsoClosedLoopIsTheDesiredImpedance) {
     v = c_.projection().P() * v;
     c_.set_state(q, v);
     Targets t;
-    t.p_WB = c_.p_WB() + 0.02 * Vec3(u(rng_), u(rng_), u(rng_));
+    t.p_WB = c_.p_torso() + 0.02 * Vec3(u(rng_), u(rng_), u(rng_));
     t.R_WB = Eigen::AngleAxisd(0.05, Vec3(u(rng_), u(rng_), 1.0).normalized()).toRotationMatrix() * c_.R_WB();
     t.v_WB = 0.1 * Vec3(u(rng_), u(rng_), u(rng_));
     t.a_WB = Vec3(u(rng_), u(rng_), u(rng_));
@@ -121,13 +121,50 @@ TEST_F(Impedance, TorsoClosedLoopIsTheDesiredImpedance) {
     Vec18 qdd;
     Eigen::VectorXd lambda;
     test::constrained_dynamics(c_.M(), c_.h(), c_.Jc(), c_.Jc_drift(), Btau, qdd, lambda);
-    const Vec6 xdd = c_.J_base() * qdd + c_.base_drift();
+    const Vec6 xdd = c_.J_torso() * qdd + c_.torso_drift();
     Vec6 xdd_d;
     xdd_d << t.a_WB, t.dw_WB;
     const Vec6 residual = c_.torso_lambda() * (xdd - xdd_d) +
                           c_.settings().torso_damping.cwiseProduct(c_.torso_error_rate()) +
                           c_.settings().torso_stiffness.cwiseProduct(c_.torso_error());
     EXPECT_LT(residual.norm(), 1e-6 * (1.0 + c_.torso_force().norm())) << residual.transpose();
+  }
+}
+
+}  // namespace
+}  // namespace legd::impedance_qp
+
+#include "legd/dynamics/com.hpp"
+#include "legd/dynamics/configuration.hpp"
+
+namespace legd::impedance_qp {
+namespace {
+
+// com_task: the torso task's x, y rows are the COM Jacobian's (R_WB M[0:3, :] / m) and its
+// drift the COM's acceleration at zero generalized acceleration (R_WB h[0:3] / m + g),
+// against legd::dynamics::com_jacobian and a central difference of J_com v along v.
+TEST(ComTask, RowsAreTheComJacobianAndItsDrift) {
+  WholeBodyController c(test::anymal(), ControllerSettings{});
+  dynamics::Data data(c.model());
+  std::mt19937_64 rng(7);
+  for (int k = 0; k < 20; ++k) {
+    Vec19 q;
+    Vec18 v;
+    test::random_state(rng, q, v);
+    c.set_state(q, v);
+    const dynamics::Matrix3Xd J = dynamics::com_jacobian(c.model(), data, q);
+    EXPECT_LT((c.J_torso().topRows<2>() - J.topRows<2>()).norm(), 1e-9 * (1.0 + J.norm()));
+    EXPECT_LT((c.p_torso().head<2>() - data.p_WC.head<2>()).norm(), 1e-12);
+    // d/dt (J_com v) at constant v = Jdot v = the drift (with v' = 0).
+    const double h = 1e-6;
+    Eigen::VectorXd qp(c.model().nq), qm(c.model().nq);
+    dynamics::integrate(c.model(), q, v, h, qp);
+    dynamics::integrate(c.model(), q, v, -h, qm);
+    const Eigen::Vector3d vp = dynamics::com_jacobian(c.model(), data, qp) * v;
+    const Eigen::Vector3d vm = dynamics::com_jacobian(c.model(), data, qm) * v;
+    const Eigen::Vector3d fd = (vp - vm) / (2.0 * h);
+    EXPECT_LT((c.torso_drift().head<2>() - fd.head<2>()).norm(), 1e-5 * (1.0 + fd.norm())) << k;
+    EXPECT_NEAR(c.torso_drift()[2], c.base_drift()[2], 1e-12) << "z stays the base's";
   }
 }
 

@@ -95,26 +95,25 @@ TEST(Plugin, ConfiguresDeclaresParametersAndStandsWithoutAllocating) {
   EXPECT_EQ(out.status.plugin_status & 0xF, 0) << "standing";
 }
 
-TEST(Plugin, WalkCommandSwingsOneLegAtATime) {
+// The walk is closed loop: on a robot whose measured state does not move (frozen), the COM
+// never reaches the margin in the first swing's triangle, so no leg lifts and the gait
+// reports that it holds (plugin_status phase 3), with every foot in stance.
+TEST(Plugin, WalkCommandOnAFrozenRobotHoldsInsteadOfLifting) {
   auto c = make_controller(kPlugin, default_yaml(), info());
   legd_robot_state s = standing();
   legd_controller_output out;
   ASSERT_EQ(c->activate(s), LEGD_STATUS_OK);
   s.command.mode = LEGD_MODE_WALK;
   s.command.v_x = 0.1;
-  int swing_ticks = 0;
-  for (int i = 0; i < 1000; ++i) {  // 2.5 s: more than one cycle (state frozen: kinematics only)
+  int hold_ticks = 0;
+  for (int i = 0; i < 2000; ++i) {  // 5 s: two cycles of the plan
     ++s.tick;
     ASSERT_EQ(c->update(s, out), LEGD_STATUS_OK);
-    int stance = 0;
-    for (int f = 0; f < 4; ++f) stance += out.status.contact[f];
-    ASSERT_GE(stance, 3);
-    if (stance == 3) {
-      ++swing_ticks;
-      EXPECT_EQ(out.status.plugin_status & 0xF, 2);
-    }
+    for (int f = 0; f < 4; ++f) ASSERT_EQ(out.status.contact[f], 1) << "tick " << i;
+    for (int j = 0; j < 12; ++j) ASSERT_TRUE(std::isfinite(out.tau[j]) && std::abs(out.tau[j]) <= 40.0);
+    if ((out.status.plugin_status & 0xF) == 3) ++hold_ticks;
   }
-  EXPECT_GT(swing_ticks, 400);
+  EXPECT_GT(hold_ticks, 400);
 }
 
 TEST(Plugin, ConfigErrorsNameTheKeyAndTheReason) {

@@ -5,13 +5,13 @@
 #include <string>
 
 #include "legd/impedance_qp/controller.hpp"
-#include "legd/locomotion/gait.hpp"
+#include "legd/locomotion/static_walk.hpp"
 
 namespace legd::impedance_qp {
 
 struct PluginConfig {
   ControllerSettings controller;
-  locomotion::GaitSettings gait;
+  locomotion::WalkSettings gait;
 };
 
 /// Reads `path` (empty: all defaults). Unknown keys, wrong types and values out of range

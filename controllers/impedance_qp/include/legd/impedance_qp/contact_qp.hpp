@@ -30,6 +30,10 @@
 // produce). The constraints are imposed on the final tau = tau* + tau_s, not on tau*
 // (otherwise the added swing torques could break the friction cone).
 //
+// Failure (ours): when the solver does not return kOptimal, the same cost is minimised under
+// ever looser constraints (no friction rows and unilateral >= 0; then the torque bounds
+// alone, always feasible); result().status keeps the full problem's status.
+//
 // Constraint numbering (telemetry active-set bits): rows 5 f + r for foot f (LF, RF, LH,
 // RH) and r = 0 unilateral, 1/2 pyramid -/+ t1, 3/4 pyramid -/+ t2; bits 20 + j the torque
 // bound of joint j (either side). Rows of swing feet are switched off (-inf, +inf).
@@ -41,6 +45,7 @@
 #include "legd/qp/problem.hpp"
 #include "legd/qp/solver.hpp"
 
+#include <array>
 #include <cstdint>
 
 namespace legd::impedance_qp {
@@ -56,6 +61,12 @@ struct ContactQpSettings {
   /// forces, restricted to the null space of B'P B so that it never trades off tracking.
   /// [Nm^2 / N^2]; 0: off (then epsilon alone picks the internal forces: least torque).
   double tangential_weight = 1e-2;
+  /// w_n of the unloading term (ours): w_n/2 (1 - load_f)^2 (n . lambda_f)^2 for each stance
+  /// foot with a load factor below 1 (set_loads), in the same null space: a foot about to
+  /// lift is unloaded by the internal forces before it leaves, one that just landed takes
+  /// its share gradually, so no contact force steps at a lift-off or a touch-down.
+  /// [Nm^2 / N^2]; 0: off.
+  double unload_weight = 0.1;
 };
 
 /// Orthonormal tangents (t1, t2) of a unit normal n (t1 along world x projected on the plane,
@@ -75,7 +86,10 @@ struct ContactQpResult {
   int iterations = 0;
   std::uint64_t active_bits = 0;        ///< see the numbering above
   int active_count = 0;
-  bool fallback = false;                ///< QP failed: tau is the clamped unconstrained minimiser
+  bool fallback = false;                ///< the QP failed: tau is from a relaxed problem (relaxation)
+  /// 0: the QP's solution; after a failure 1: without friction rows and f_min, 2: torque
+  /// bounds only, 3: the clamped unconstrained minimiser.
+  int relaxation = 0;
 };
 
 class ContactQp {
@@ -91,6 +105,10 @@ class ContactQp {
   const ContactQpResult& solve(const ProjectedDynamics& pd, const Mat18& M, const Vec18& h,
                                StanceMask stance, const Vec18& tau_m, const MatK18& Js) noexcept;
 
+  /// Load factors of the feet (LF, RF, LH, RH) for the next solve: 1 fully loaded, 0 to be
+  /// unloaded (unload_weight). Real-time safe.
+  void set_loads(const std::array<double, kFeet>& loads) noexcept { loads_ = loads; }
+
   const ContactQpResult& result() const noexcept { return result_; }
   const qp::Problem& problem() const noexcept { return problem_; }
   /// The contact-force map of the last solve (lambda = A tau + rho).
@@ -105,6 +123,7 @@ class ContactQp {
   MatK12 A_;
   VecK rho_;
   StanceMask last_stance_ = 0xFFu;
+  std::array<double, kFeet> loads_{1.0, 1.0, 1.0, 1.0};
 };
 
 /// (P B)^+ x for a motion-space vector x (eq. 24): the joint torques (12) whose motion-space

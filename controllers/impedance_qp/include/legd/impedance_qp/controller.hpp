@@ -13,7 +13,7 @@
 #include "legd/dynamics/model.hpp"
 #include "legd/dynamics/whole_body.hpp"
 #include "legd/impedance_qp/contact_qp.hpp"
-#include "legd/locomotion/gait.hpp"
+#include "legd/locomotion/static_walk.hpp"
 #include "legd/impedance_qp/projection.hpp"
 #include "legd/impedance_qp/types.hpp"
 
@@ -49,6 +49,11 @@ struct ControllerSettings {
   double foot_sphere_offset = 0.02325;   ///< [m] sphere centre above the foot frame (its z)
   std::array<std::string, kFeet> foot_frames{"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"};
   std::string base_frame = "base";
+  /// The torso task's x and y rows track the centre of mass (J_com) instead of the base
+  /// origin; z and the orientation stay the base's. The gait plans the COM, and a swing
+  /// leg moves the COM against the base: tracking the COM directly keeps the ZMP where the
+  /// gait planned it (docs/controller.md, "Static walk").
+  bool com_task = true;
 };
 
 /// Desired motion of one tick (world frame).
@@ -59,13 +64,15 @@ struct Targets {
   Vec3 w_WB = Vec3::Zero(), dw_WB = Vec3::Zero();  ///< angular velocity / acceleration, world
   std::array<Vec3, kFeet> foot{}, foot_vel{}, foot_acc{};  ///< swing-foot contact points
   bool walking = false;  ///< the gait is walking (any phase but stand): selects the latch window
+  std::array<double, kFeet> load{1.0, 1.0, 1.0, 1.0};  ///< stance feet's load factors (ContactQp::set_loads)
 };
 
-/// The tasks for the gait's targets: the base origin is placed so that the COM lands on the
-/// gait's COM target (xy), with com_offset = p_COM - p_WB of this tick taken as constant;
-/// z is the gait's base height; the torso is level with the gait's heading; walking unless
-/// the gait's phase is stand.
-Targets make_targets(const locomotion::GaitTargets& g, const Vec3& com_offset) noexcept;
+/// The tasks for the gait's targets. com_task: x, y are the gait's COM target itself (the
+/// controller's torso task tracks the COM there); otherwise the base origin is placed so that
+/// the COM lands on it, with com_offset = p_COM - p_WB of this tick taken as constant. z is
+/// the gait's base height; the torso is level with the gait's heading; walking unless the
+/// gait's phase is stand.
+Targets make_targets(const locomotion::GaitTargets& g, const Vec3& com_offset, bool com_task) noexcept;
 
 class WholeBodyController {
  public:
@@ -105,6 +112,9 @@ class WholeBodyController {
   const MatK18& Jc() const noexcept { return Jc_; }
   const VecK& Jc_drift() const noexcept { return Jc_drift_; }
   const Mat6x18& J_base() const noexcept { return J_base_; }
+  /// The torso task's Jacobian: J_base with its x, y rows the COM's when com_task.
+  const Mat6x18& J_torso() const noexcept { return J_torso_; }
+  const Vec6& torso_drift() const noexcept { return torso_drift_; }
   const Vec6& base_drift() const noexcept { return base_drift_; }
   const Mat3x18& J_foot(int f) const noexcept { return J_foot_[static_cast<std::size_t>(f)]; }
   const Vec3& foot_drift(int f) const noexcept { return foot_drift_[static_cast<std::size_t>(f)]; }
@@ -113,6 +123,8 @@ class WholeBodyController {
   const Vec3& p_WB() const noexcept { return p_WB_; }
   const Mat3& R_WB() const noexcept { return R_WB_; }
   const Vec3& p_com() const noexcept { return p_com_; }
+  /// The torso task's position: (COM x, COM y, base z) with com_task, else the base origin.
+  const Vec3& p_torso() const noexcept { return p_torso_; }
   const Vec18& tau_m() const noexcept { return tau_m_; }
   const Vec6& torso_force() const noexcept { return F_b_; }
   const Mat6& torso_lambda() const noexcept { return Lambda_b_; }
@@ -147,6 +159,9 @@ class WholeBodyController {
   Vec18 h_ = Vec18::Zero();
   Mat6x18 J_base_ = Mat6x18::Zero();
   Vec6 base_drift_ = Vec6::Zero();
+  Mat6x18 J_torso_ = Mat6x18::Zero();
+  Vec6 torso_drift_ = Vec6::Zero();
+  Vec3 p_torso_ = Vec3::Zero();  // the torso task's position: (COM x, y, base z) or the base
   std::array<Mat3x18, kFeet> J_foot_{};
   std::array<Vec3, kFeet> foot_drift_{}, p_foot_{};
   Vec3 p_WB_ = Vec3::Zero(), p_com_ = Vec3::Zero();
