@@ -295,6 +295,7 @@ RunResult run(const Scenario& sc, const RunOptions& opt) {
     x.update_status = r;
     x.qp_iterations = o.status.qp_iterations;
     x.qp_active = o.status.active_set[0];
+    x.plugin_status = o.status.plugin_status;
     for (std::size_t f = 0; f < 4; ++f) {
       x.planned[f] = active ? o.status.contact[f] : 1;
       x.touch[f] = a.foot_contact[f] ? 1 : 0;

@@ -38,6 +38,7 @@ struct Sample {
   int update_status = 0;  ///< the plugin's update status (LEGD_STATUS_*; -1 not active yet)
   std::uint32_t qp_iterations = 0;
   std::uint64_t qp_active = 0;                                 ///< status.active_set[0]
+  std::int32_t plugin_status = 0;                              ///< status.plugin_status (plugin-defined)
   std::array<std::uint8_t, 4> planned{}, touch{}, measured{};  ///< plan, true, detector
   /// [m/s] true slip velocity of each foot in contact (sim::Truth::foot_slip_velocity), W
   std::array<Eigen::Vector3d, 4> slip{};

@@ -52,6 +52,10 @@ const std::vector<Column>& columns() {
     add("qp_cost", "", "%.6e", 1, "", [](const Sample& s) { return s.qp_cost; });
     v.back().plot_log = true;
     add("qp_iterations", "", "%.0f", 1, "", [](const Sample& s) { return s.qp_iterations; });
+    // The QP's active set (bit 5 f + r foot rows, 20 + j torque bounds) and the plugin's own
+    // status word, as integers (docs/controller.md has impedance_qp's bits).
+    add("qp_active", "", "%.0f", 1, "", [](const Sample& s) { return static_cast<double>(s.qp_active); });
+    add("plugin_status", "", "%.0f", 1, "", [](const Sample& s) { return s.plugin_status; });
     for (std::size_t f = 0; f < 4; ++f) {
       static const char* plan[4] = {"plan_LF", "plan_RF", "plan_LH", "plan_RH"};
       static const char* touch[4] = {"touch_LF", "touch_RF", "touch_LH", "touch_RH"};
