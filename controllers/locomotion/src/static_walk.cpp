@@ -534,6 +534,7 @@ const GaitTargets& StaticWalk::update(double t, const GaitCommand& cmd_in, const
     if (square_up_ > 0 && --square_up_ == 0) {
       c_ref_ = centroid(feet_);  // square: the walk at the command starts from here
       c_ref_.z() = 0.0;
+      stepped_ = 4;  // a stance this walk stepped a whole cycle onto: a resume walks on at once
     }
     if (cmd_.walk && all_down()) {
       period_ = square_up_ > 0 ? s_.period : period_for(cmd_);

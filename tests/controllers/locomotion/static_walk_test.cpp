@@ -302,16 +302,34 @@ TEST(StaticWalk, StopAndGoAtAnyTimeOfTheCycleIsContinuous) {
   }
 }
 
-TEST(StaticWalk, AWalkFromAStanceFarFromNominalStepsInPlaceFirst) {
-  WalkSettings ws;
-  StaticWalk walk(ws);
-  std::array<Vec3, kFeet> feet = nominal_feet(ws);
-  feet[0] += Vec3(0.08, 0.03, 0.0);  // LF far off
-  walk.reset(0.0, feet, Vec3(0.0, 0.0, ws.torso_height), 0.0);
-  GaitMeasurement m;
-  walk.update(kDt, walk_cmd(0.1, 0.0, 0.0), m);
-  EXPECT_GT(walk.start_deviation(), ws.square_up_threshold);
-  EXPECT_EQ(walk.square_up_slots(), 4);
+// From an odd stance the first cycle steps in place onto the nominal one; after that, a stop
+// and a resume anywhere walk on at once (no second square-up: seen in MuJoCo, a resume after
+// a stop two steps after the square-up stepped in place for a whole cycle again).
+TEST(StaticWalk, AWalkFromAStanceFarFromNominalStepsInPlaceOnceThenStopAndGoWalksAtOnce) {
+  const WalkSettings ws;
+  for (double stop_after : {0.5, 1.5, 2.5}) {  // [s] into the walk after the square-up
+    SCOPED_TRACE(testing::Message() << "stop " << stop_after << " s after the square-up");
+    Robot r(ws);
+    std::array<Vec3, kFeet> feet = nominal_feet(ws);
+    feet[0] += Vec3(0.08, 0.03, 0.0);  // LF far off
+    r.walk.reset(0.0, feet, Vec3(0.0, 0.0, ws.torso_height), 0.0);
+    const GaitCommand go = walk_cmd(0.1, 0.0, 0.0), stop{};
+    r.step(go);
+    EXPECT_GT(r.walk.start_deviation(), ws.square_up_threshold);
+    EXPECT_EQ(r.walk.square_up_slots(), 4);
+    int guard = 0;
+    while (r.walk.square_up_slots() > 0 && ++guard < 4000) r.step(go);
+    ASSERT_EQ(r.walk.square_up_slots(), 0);
+    EXPECT_LT(r.walk.footholds()[0].x() - feet[0].x(), -0.05) << "LF stepped onto its nominal foot";
+    walk_for(r, go, stop_after);
+    walk_for(r, stop, 2.0);
+    const Vec3 before = centroid(r.walk.footholds());
+    walk_for(r, go, 0.05);
+    EXPECT_EQ(r.walk.square_up_slots(), 0) << "a resume walks on";
+    walk_for(r, go, 4.0);
+    EXPECT_GT(centroid(r.walk.footholds()).x() - before.x(), 0.2) << "advanced after the resume";
+    EXPECT_EQ(r.walk.counters().square_ups, 1u);
+  }
 }
 
 TEST(StaticWalk, InconsistentSettingsAreRefused) {
