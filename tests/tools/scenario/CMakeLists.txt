@@ -67,21 +67,18 @@ function(legd_scenario_short name)
 endfunction()
 
 # Passing today.
-foreach(name IN ITEMS stand push load walk load_walk walk_long)
+foreach(name IN ITEMS stand push load walk load_walk walk_long walk_grid friction_sweep)
   legd_scenario_short(${name})
 endforeach()
 
-# Issues 11 and 12: the short forms that today's gait cannot pass (baseline pass rates and
-# failing cases in docs/results.md, "Envelope and terrain"). Registered DISABLED so that CI
-# stays green; `ctest -L scenario` lists them as "Not Run (Disabled)". Once the gait passes
-# one, move it to the list above (each takes seconds: ~10-25 s of simulated time per case,
-# most of it cut short by a fall today, two workers).
-#   walk_grid:      27 commands (3 x 3 x 3 over the envelope); 1 passes (standing still)
-#   push_walk:      24 pushes while walking (4 start times x 6 pushes); ~half fall
+# Issues 11 and 12: the short forms the walk does not pass yet (pass rates and failing
+# cases in docs/results.md, "Envelope: the closed-loop static walk"). Registered DISABLED so
+# that CI stays green; `ctest -L scenario` lists them as "Not Run (Disabled)". Once the walk
+# passes one, move it to the list above (each takes seconds with two workers).
+#   push_walk:      24 pushes while walking (4 start times x 6 pushes); 75 % survive (needs 95 %)
 #   payload_walk:   10 kg while walking (Fig. 6); falls before compensation
-#   ice:            mu 0.22 floor, controller mu 0.2 (Fig. 7); slides 0.6 m in 10 s, not < 2 cm
-#   slope_up/down:  30 degrees (Fig. 8); falls within 0.5 s (the torso is held level)
-#   friction_sweep: controller mu 0.5 ... 0.08 (Fig. 9); the low-mu cases fall
-foreach(name IN ITEMS walk_grid push_walk payload_walk ice slope_up slope_down friction_sweep)
+#   ice:            mu 0.22 floor, controller mu 0.2 (Fig. 7); slides 143 mm in 10 s, not < 20 mm
+#   slope_up/down:  30 degrees (Fig. 8); the QP is infeasible at 0.14 s (the torso is held level)
+foreach(name IN ITEMS push_walk payload_walk ice slope_up slope_down)
   legd_scenario_short(${name} DISABLED)
 endforeach()

@@ -7,11 +7,12 @@
 # Pass per case: no fall, no failed QP, speed along the commanded direction within 20 % of
 # the (clamped) command, heading drift below 10 deg/min, both measured from 5 s (after the
 # first cycle and a half). A tumble is not travel: distance counts only while not fallen.
-# The sweep passes at 100 % (issue 11). Full: 125 cases; --short: 3 x 3 x 3, 12 s each.
+# The sweep passes at 100 % (issue 11). Full: 125 cases; --short: 3 x 3 x 3, 30 s each (12 s
+# left too short a window for the speed and heading metrics: 81 % with no fall).
 #   legd-scenario tools/scenario/scenarios/walk_grid.yaml --jobs 2 --out /tmp/grid
 name: walk_grid
 duration: 60.0
-short_duration: 12.0
+short_duration: 30.0
 seed: 1
 state: estimated
 model_error: {mass: 0.10, com: 0.02, inertia: 0.10}
