@@ -10,6 +10,24 @@
 
 namespace legd::impedance_qp {
 
+locomotion::GaitMeasurement gait_measurement(const WholeBodyController& c, const std::array<bool, kFeet>& contact,
+                                             bool contact_valid) noexcept {
+  locomotion::GaitMeasurement m;
+  for (int f = 0; f < kFeet; ++f) {
+    const std::size_t i = static_cast<std::size_t>(f);
+    m.feet[i] = c.p_foot(f);
+    m.feet_vel[i] = c.v_foot(f);
+    m.contact[i] = contact[i];
+  }
+  m.feet_valid = true;
+  m.contact_valid = contact_valid;
+  m.com = c.p_com();
+  const Vec3 w_W = c.R_WB() * c.v().segment<3>(3);
+  m.com_vel = c.R_WB() * c.v().head<3>() + w_W.cross(c.p_com() - c.p_WB());
+  m.com_valid = true;
+  return m;
+}
+
 Targets make_targets(const locomotion::GaitTargets& g, const Vec3& com_offset, bool com_task) noexcept {
   Targets t;
   t.stance = g.stance;

@@ -117,26 +117,15 @@ class ImpedanceQp {
     last_t_ = t;
     iq::WholeBodyController& c = *controller_;
     c.set_state(q_, v_);
-    std::array<iq::Vec3, iq::kFeet> feet;
-    for (int f = 0; f < iq::kFeet; ++f) feet[static_cast<std::size_t>(f)] = c.p_foot(f);
     loco::GaitCommand cmd;
     cmd.walk = st.command.mode == LEGD_MODE_WALK;
     cmd.v_x = st.command.v_x;
     cmd.v_y = st.command.v_y;
     cmd.yaw_rate = st.command.yaw_rate;
     cmd.height_offset = st.command.height_offset;
-    loco::GaitMeasurement m;
-    m.feet = feet;
-    for (int f = 0; f < iq::kFeet; ++f) m.feet_vel[static_cast<std::size_t>(f)] = c.v_foot(f);
-    m.feet_valid = true;
-    m.com = c.p_com();
-    // The COM velocity of the rigid base (the legs' own motion left out, so a swinging leg
-    // does not read as a push): v_WB + w_W x (p_com - p_WB).
-    const iq::Vec3 w_W = c.R_WB() * v_.segment<3>(3);
-    m.com_vel = c.R_WB() * v_.head<3>() + w_W.cross(c.p_com() - c.p_WB());
-    m.com_valid = true;
-    m.contact_valid = st.contact.measured_valid != 0;
-    for (int f = 0; f < iq::kFeet; ++f) m.contact[static_cast<std::size_t>(f)] = st.contact.measured[f] != 0;
+    std::array<bool, iq::kFeet> contact{};
+    for (int f = 0; f < iq::kFeet; ++f) contact[static_cast<std::size_t>(f)] = st.contact.measured[f] != 0;
+    const loco::GaitMeasurement m = iq::gait_measurement(c, contact, st.contact.measured_valid != 0);
     const loco::GaitTargets& g = gait_->update(t, cmd, m);
 
     const iq::Targets tg = iq::make_targets(g, c.p_com() - c.p_WB(), c.settings().com_task);

@@ -74,6 +74,15 @@ struct Targets {
 /// gait's phase is stand.
 Targets make_targets(const locomotion::GaitTargets& g, const Vec3& com_offset, bool com_task) noexcept;
 
+class WholeBodyController;
+
+/// What the walk measures of the robot at the controller's current state (set_state): the
+/// feet and their velocities from the kinematics, the COM and the velocity the rigid base
+/// gives it (v_WB + w x (p_COM - p_WB): the legs' own motion left out, so a swinging leg does
+/// not read as a push), and the host's measured contacts (contact_valid false: none).
+locomotion::GaitMeasurement gait_measurement(const WholeBodyController& c, const std::array<bool, kFeet>& contact,
+                                             bool contact_valid) noexcept;
+
 class WholeBodyController {
  public:
   /// Throws std::invalid_argument if the model is not a 4 x 3-joint floating-base robot
@@ -120,6 +129,8 @@ class WholeBodyController {
   const Vec3& foot_drift(int f) const noexcept { return foot_drift_[static_cast<std::size_t>(f)]; }
   const Vec3& p_foot(int f) const noexcept { return p_foot_[static_cast<std::size_t>(f)]; }
   Vec3 v_foot(int f) const noexcept { return J_foot_[static_cast<std::size_t>(f)] * v_; }
+  /// Generalized velocity of the current state (base linear, angular in the base frame; joints).
+  const Vec18& v() const noexcept { return v_; }
   const Vec3& p_WB() const noexcept { return p_WB_; }
   const Mat3& R_WB() const noexcept { return R_WB_; }
   const Vec3& p_com() const noexcept { return p_com_; }
