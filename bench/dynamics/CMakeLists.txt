@@ -1,4 +1,5 @@
-# bench_dynamics: legd::dynamics against MuJoCo 2.2.2 on the same model, one run.
+# bench_dynamics: legd::dynamics against MuJoCo 2.2.2 on the same URDF, one run; MuJoCo with
+# the fixed links kept as bodies (19) and fused like ours (13 moving bodies).
 find_package(mujoco REQUIRED)
 legd_add_executable(bench_dynamics SOURCES bench_dynamics.cpp
                     DEPS legd::dynamics legd::dynamics_urdf mujoco::mujoco benchmark::benchmark)

@@ -1,6 +1,16 @@
 // legd::dynamics vs MuJoCo 2.2.2 on config/robot/anymal_b.urdf (floating base), one run.
 // Each pair times like with like (see docs/results.md, "Dynamics"); both sides cycle
-// through the same 64 random states. After Google Benchmark's own output the program
+// through the same 64 random states. MuJoCo runs on two models of the same URDF:
+//   mujoco        fixed links kept as bodies (fusestatic="false", what anymal_b.urdf's
+//                 <mujoco> tag says): the feet and the IMU are bodies, 19 with the world
+//   mujoco_fused  the same with fusestatic="true": fixed links fused into their parents, as
+//                 legd::dynamics does (13 moving bodies + the world), so both sides
+//                 propagate the same number of bodies; a foot is then a point of its shank
+//                 (its Jacobian by mj_jac at that point, its drift from the shank's
+//                 acceleration and velocity).
+// Every frame the pairs need (the feet, the base) is looked up by name in each MuJoCo
+// model, directly or through the body it is fused into; the program refuses to run if one
+// is missing (it would otherwise time body -1). After Google Benchmark's own output it
 // prints, last, the medians and ratios as FIGURE lines.
 //
 // Usage: bench_dynamics [URDF] [google-benchmark flags]; default repetitions 15.
@@ -8,8 +18,13 @@
 #include <mujoco/mujoco.h>
 
 #include <Eigen/Geometry>
+#include <unistd.h>
+
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <map>
+#include <sstream>
 #include <memory>
 #include <random>
 #include <string>
@@ -29,35 +44,144 @@ namespace dyn = legd::dynamics;
 constexpr int kStates = 64;
 const char* const kFeet[] = {"LF_FOOT", "RF_FOOT", "LH_FOOT", "RH_FOOT"};
 
+/// One MuJoCo model of the URDF with the states mapped into its qpos/qvel layout.
+struct MjSide {
+  const char* prefix = "mujoco";
+  mjModel* m = nullptr;
+  mjData* d = nullptr;
+  std::vector<std::vector<double>> qpos, qvel, qacc, qfrc;  // the same physical states as ours
+  std::vector<int> foot_bodies;            // the MuJoCo body that carries each foot
+  std::vector<Eigen::Vector3d> foot_offset;  // the foot in that body's frame (zero if it is the foot)
+  int base_body = -1;
+  std::vector<double> jacp, jacr, res_nv;
+};
+
 struct Fixture {
   dyn::Model model;
   std::unique_ptr<dyn::Data> data;
   std::unique_ptr<dyn::WholeBodyTerms> terms;
-  std::vector<Eigen::VectorXd> q, v, a, tau;      // ours
-  std::vector<std::vector<double>> qpos, qvel, qacc, qfrc;  // MuJoCo's (same physical states)
-  mjModel* m = nullptr;
-  mjData* d = nullptr;
-  std::vector<int> foot_frames, foot_bodies;
-  int base_frame = -1, base_body = -1;
+  std::vector<Eigen::VectorXd> q, v, a, tau;  // ours
+  std::vector<int> foot_frames;
+  int base_frame = -1;
   dyn::Matrix6Xd J6;
-  std::vector<double> jacp, jacr, res_nv;
+  MjSide mj, fused;
 };
 
 std::unique_ptr<Fixture> fixture;
 Fixture* fx = nullptr;
 
-mjModel* load_mujoco(const std::string& path, const std::string& root) {
+[[noreturn]] void refuse(const std::string& why) {
+  std::fprintf(stderr, "bench_dynamics: %s\n", why.c_str());
+  std::exit(1);
+}
+
+/// The URDF text with the <compiler fusestatic> of its <mujoco> tag set to `fuse` (a tag is
+/// added if it has none), in a temporary file loaded like the tests load it (full precision).
+mjModel* load_mujoco(const std::string& path, const std::string& root, bool fuse) {
+  std::ifstream in(path);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  std::string xml = ss.str();
+  const std::string from = fuse ? "fusestatic=\"false\"" : "fusestatic=\"true\"";
+  const std::string to = fuse ? "fusestatic=\"true\"" : "fusestatic=\"false\"";
+  if (xml.find("fusestatic=") == std::string::npos) {
+    const std::size_t at = legd::dynamics::test::after_robot_tag(xml);
+    if (at == std::string::npos) refuse(path + ": no <robot> element");
+    xml.insert(at, "\n  <mujoco><compiler discardvisual=\"true\" " + from + "/></mujoco>\n");
+  }
+  for (std::size_t at = xml.find(from); at != std::string::npos; at = xml.find(from, at)) xml.replace(at, from.size(), to);
+  const auto tmp = std::filesystem::temp_directory_path() /
+                   ("legd_bench_dyn_" + std::to_string(::getpid()) + (fuse ? "_fused" : "") + ".urdf");
+  { std::ofstream(tmp) << xml; }
+  mjModel* m = nullptr;
   try {
-    return legd::dynamics::test::load_urdf_into_mujoco(path, root);
+    m = legd::dynamics::test::load_urdf_into_mujoco(tmp.string(), root);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return nullptr;
+    std::filesystem::remove(tmp);
+    refuse(e.what());
+  }
+  std::filesystem::remove(tmp);
+  return m;
+}
+
+int frame_or_refuse(const dyn::Model& model, const std::string& name) {
+  try {
+    return model.frame_id(name);
+  } catch (const std::exception& e) {
+    refuse(std::string("frame ") + name + " is not in our model: " + e.what());
   }
 }
 
-void set_mj(int s) {
-  std::copy(fx->qpos[s].begin(), fx->qpos[s].end(), fx->d->qpos);
-  std::copy(fx->qvel[s].begin(), fx->qvel[s].end(), fx->d->qvel);
+void set_mj(MjSide& mj, int s) {
+  std::copy(mj.qpos[s].begin(), mj.qpos[s].end(), mj.d->qpos);
+  std::copy(mj.qvel[s].begin(), mj.qvel[s].end(), mj.d->qvel);
+}
+
+/// World position of foot f of side mj after mj_kinematics.
+Eigen::Vector3d foot_point(const MjSide& mj, std::size_t f) {
+  const int b = mj.foot_bodies[f];
+  const Eigen::Map<const Eigen::Vector3d> p(mj.d->xpos + 3 * b);
+  const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(mj.d->xmat + 9 * b);
+  return p + R * mj.foot_offset[f];
+}
+
+void setup_side(MjSide& mj, const char* prefix, const std::string& path, bool fuse) {
+  const dyn::Model& model = fx->model;
+  mj.prefix = prefix;
+  mj.m = load_mujoco(path, model.body_names[0], fuse);
+  mj.m->opt.disableflags |= mjDSBL_CONSTRAINT | mjDSBL_CONTACT;
+  mj.d = mj_makeData(mj.m);
+  // Each foot: its own body if MuJoCo kept it, else the body it was fused into (ours: the
+  // frame's body, whose frame is the same link frame in both), at the frame's offset.
+  for (const char* f : kFeet) {
+    const dyn::Frame& fr = model.frames[static_cast<std::size_t>(frame_or_refuse(model, f))];
+    int b = mj_name2id(mj.m, mjOBJ_BODY, f);
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    if (b < 0 && fuse && fr.body >= 0) {
+      b = mj_name2id(mj.m, mjOBJ_BODY, model.body_names[static_cast<std::size_t>(fr.body)].c_str());
+      offset = fr.p_BF;
+    }
+    if (b < 0)
+      refuse(std::string("frame ") + f + " is not a body of the " + prefix + " model (nor the body it is fused into)");
+    mj.foot_bodies.push_back(b);
+    mj.foot_offset.push_back(offset);
+  }
+  mj.base_body = mj_name2id(mj.m, mjOBJ_BODY, model.body_names[0].c_str());
+  if (mj.base_body < 0) refuse("the base " + model.body_names[0] + " is not a body of the " + prefix + " model");
+  mj.jacp.assign(static_cast<std::size_t>(3 * model.nv), 0.0);
+  mj.jacr.assign(static_cast<std::size_t>(3 * model.nv), 0.0);
+  mj.res_nv.assign(static_cast<std::size_t>(model.nv), 0.0);
+  // joint maps (by name)
+  std::vector<int> dof(static_cast<std::size_t>(model.nv)), qadr(static_cast<std::size_t>(model.nq));
+  for (int i = 0; i < model.nbodies; ++i) {
+    const auto ui = static_cast<std::size_t>(i);
+    const bool free = model.joint_type[ui] == dyn::JointType::kFree;
+    const int j = mj_name2id(mj.m, mjOBJ_JOINT, free ? legd::dynamics::test::kFreeJointName : model.joint_names[ui].c_str());
+    if (j < 0) refuse("joint " + model.joint_names[ui] + " is not in the " + prefix + " model");
+    for (int k = 0; k < (free ? 6 : 1); ++k) dof[static_cast<std::size_t>(model.v_index[ui] + k)] = mj.m->jnt_dofadr[j] + k;
+    for (int k = 0; k < (free ? 7 : 1); ++k) qadr[static_cast<std::size_t>(model.q_index[ui] + k)] = mj.m->jnt_qposadr[j] + k;
+  }
+  for (int s = 0; s < kStates; ++s) {
+    const Eigen::VectorXd& q = fx->q[static_cast<std::size_t>(s)];
+    const Eigen::VectorXd& v = fx->v[static_cast<std::size_t>(s)];
+    std::vector<double> qpos(static_cast<std::size_t>(model.nq)), qvel(static_cast<std::size_t>(model.nv)),
+        qacc(static_cast<std::size_t>(model.nv)), qfrc(static_cast<std::size_t>(model.nv));
+    for (int i = 0; i < model.nq; ++i) qpos[static_cast<std::size_t>(qadr[static_cast<std::size_t>(i)])] = q[i];
+    // MuJoCo's free-joint velocity is [world linear; body angular]: map ours through R_WB.
+    const Eigen::Matrix3d R = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).toRotationMatrix();
+    Eigen::VectorXd vm = v;
+    vm.head<3>() = R * v.head<3>();
+    for (int i = 0; i < model.nv; ++i) {
+      const auto k = static_cast<std::size_t>(dof[static_cast<std::size_t>(i)]);
+      qvel[k] = vm[i];
+      qacc[k] = fx->a[static_cast<std::size_t>(s)][i];
+      qfrc[k] = fx->tau[static_cast<std::size_t>(s)][i];
+    }
+    mj.qpos.push_back(qpos);
+    mj.qvel.push_back(qvel);
+    mj.qacc.push_back(qacc);
+    mj.qfrc.push_back(qfrc);
+  }
 }
 
 void setup(const std::string& path) {
@@ -66,30 +190,10 @@ void setup(const std::string& path) {
   fx->model = dyn::model_from_urdf_file(path);
   const dyn::Model& model = fx->model;
   fx->data = std::make_unique<dyn::Data>(model);
-  fx->m = load_mujoco(path, model.body_names[0]);
-  if (fx->m == nullptr) std::exit(1);
-  fx->m->opt.disableflags |= mjDSBL_CONSTRAINT | mjDSBL_CONTACT;
-  fx->d = mj_makeData(fx->m);
-  for (const char* f : kFeet) {
-    fx->foot_frames.push_back(model.frame_id(f));
-    fx->foot_bodies.push_back(mj_name2id(fx->m, mjOBJ_BODY, f));
-  }
+  for (const char* f : kFeet) fx->foot_frames.push_back(frame_or_refuse(model, f));
   fx->base_frame = model.frame_id(model.body_names[0]);
-  fx->base_body = mj_name2id(fx->m, mjOBJ_BODY, model.body_names[0].c_str());
   fx->terms = std::make_unique<dyn::WholeBodyTerms>(model, fx->foot_frames, fx->base_frame);
   fx->J6 = dyn::Matrix6Xd::Zero(6, model.nv);
-  fx->jacp.assign(static_cast<std::size_t>(3 * model.nv), 0.0);
-  fx->jacr.assign(static_cast<std::size_t>(3 * model.nv), 0.0);
-  fx->res_nv.assign(static_cast<std::size_t>(model.nv), 0.0);
-  // joint maps (by name) and random states
-  std::vector<int> dof(static_cast<std::size_t>(model.nv)), qadr(static_cast<std::size_t>(model.nq));
-  for (int i = 0; i < model.nbodies; ++i) {
-    const auto ui = static_cast<std::size_t>(i);
-    const bool free = model.joint_type[ui] == dyn::JointType::kFree;
-    const int j = mj_name2id(fx->m, mjOBJ_JOINT, free ? legd::dynamics::test::kFreeJointName : model.joint_names[ui].c_str());
-    for (int k = 0; k < (free ? 6 : 1); ++k) dof[static_cast<std::size_t>(model.v_index[ui] + k)] = fx->m->jnt_dofadr[j] + k;
-    for (int k = 0; k < (free ? 7 : 1); ++k) qadr[static_cast<std::size_t>(model.q_index[ui] + k)] = fx->m->jnt_qposadr[j] + k;
-  }
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int s = 0; s < kStates; ++s) {
@@ -101,28 +205,16 @@ void setup(const std::string& path) {
       a[i] = 5.0 * u(rng);
       tau[i] = 20.0 * u(rng);
     }
-    std::vector<double> qpos(static_cast<std::size_t>(model.nq)), qvel(static_cast<std::size_t>(model.nv)),
-        qacc(static_cast<std::size_t>(model.nv)), qfrc(static_cast<std::size_t>(model.nv));
-    for (int i = 0; i < model.nq; ++i) qpos[static_cast<std::size_t>(qadr[static_cast<std::size_t>(i)])] = q[i];
-    // MuJoCo's free-joint velocity is [world linear; body angular]: map ours through R_WB.
-    const Eigen::Matrix3d R = Eigen::Quaterniond(q[3], q[4], q[5], q[6]).toRotationMatrix();
-    Eigen::VectorXd vm = v;
-    vm.head<3>() = R * v.head<3>();
-    for (int i = 0; i < model.nv; ++i) {
-      const auto k = static_cast<std::size_t>(dof[static_cast<std::size_t>(i)]);
-      qvel[k] = vm[i];
-      qacc[k] = a[i];
-      qfrc[k] = tau[i];
-    }
     fx->q.push_back(q);
     fx->v.push_back(v);
     fx->a.push_back(a);
     fx->tau.push_back(tau);
-    fx->qpos.push_back(qpos);
-    fx->qvel.push_back(qvel);
-    fx->qacc.push_back(qacc);
-    fx->qfrc.push_back(qfrc);
   }
+  setup_side(fx->mj, "mujoco", path, false);
+  setup_side(fx->fused, "mujoco_fused", path, true);
+  if (fx->fused.m->nbody != model.nbodies + 1)
+    refuse("the fused MuJoCo model has " + std::to_string(fx->fused.m->nbody) + " bodies, ours " +
+           std::to_string(model.nbodies) + " + the world");
 }
 
 // ---------------------------------------------------------------- pairs
@@ -135,12 +227,12 @@ void ours_fk(benchmark::State& st) {
     s = (s + 1) % kStates;
   }
 }
-void mj_fk(benchmark::State& st) {
+void mj_fk(benchmark::State& st, MjSide* mj) {
   int s = 0;
   for (auto _ : st) {
-    set_mj(s);
-    mj_kinematics(fx->m, fx->d);
-    benchmark::DoNotOptimize(fx->d->xpos);
+    set_mj(*mj, s);
+    mj_kinematics(mj->m, mj->d);
+    benchmark::DoNotOptimize(mj->d->xpos);
     s = (s + 1) % kStates;
   }
 }
@@ -157,13 +249,13 @@ void ours_crba(benchmark::State& st) {
     benchmark::ClobberMemory();
   }
 }
-void mj_crba(benchmark::State& st) {
-  set_mj(0);
-  mj_kinematics(fx->m, fx->d);
-  mj_comPos(fx->m, fx->d);
+void mj_crba(benchmark::State& st, MjSide* mj) {
+  set_mj(*mj, 0);
+  mj_kinematics(mj->m, mj->d);
+  mj_comPos(mj->m, mj->d);
   for (auto _ : st) {
-    mj_crb(fx->m, fx->d);
-    benchmark::DoNotOptimize(fx->d->qM);
+    mj_crb(mj->m, mj->d);
+    benchmark::DoNotOptimize(mj->d->qM);
     benchmark::ClobberMemory();
   }
 }
@@ -177,14 +269,14 @@ void ours_mass_matrix(benchmark::State& st) {
     s = (s + 1) % kStates;
   }
 }
-void mj_mass_matrix(benchmark::State& st) {
+void mj_mass_matrix(benchmark::State& st, MjSide* mj) {
   int s = 0;
   for (auto _ : st) {
-    set_mj(s);
-    mj_kinematics(fx->m, fx->d);
-    mj_comPos(fx->m, fx->d);
-    mj_crb(fx->m, fx->d);
-    benchmark::DoNotOptimize(fx->d->qM);
+    set_mj(*mj, s);
+    mj_kinematics(mj->m, mj->d);
+    mj_comPos(mj->m, mj->d);
+    mj_crb(mj->m, mj->d);
+    benchmark::DoNotOptimize(mj->d->qM);
     s = (s + 1) % kStates;
   }
 }
@@ -198,15 +290,15 @@ void ours_nle(benchmark::State& st) {
     s = (s + 1) % kStates;
   }
 }
-void mj_nle(benchmark::State& st) {
+void mj_nle(benchmark::State& st, MjSide* mj) {
   int s = 0;
   for (auto _ : st) {
-    set_mj(s);
-    mj_kinematics(fx->m, fx->d);
-    mj_comPos(fx->m, fx->d);
-    mj_comVel(fx->m, fx->d);
-    mj_rne(fx->m, fx->d, 0, fx->d->qfrc_bias);
-    benchmark::DoNotOptimize(fx->d->qfrc_bias);
+    set_mj(*mj, s);
+    mj_kinematics(mj->m, mj->d);
+    mj_comPos(mj->m, mj->d);
+    mj_comVel(mj->m, mj->d);
+    mj_rne(mj->m, mj->d, 0, mj->d->qfrc_bias);
+    benchmark::DoNotOptimize(mj->d->qfrc_bias);
     s = (s + 1) % kStates;
   }
 }
@@ -220,16 +312,16 @@ void ours_rnea(benchmark::State& st) {
     s = (s + 1) % kStates;
   }
 }
-void mj_rnea(benchmark::State& st) {
+void mj_rnea(benchmark::State& st, MjSide* mj) {
   int s = 0;
   for (auto _ : st) {
-    set_mj(s);
-    std::copy(fx->qacc[s].begin(), fx->qacc[s].end(), fx->d->qacc);
-    mj_kinematics(fx->m, fx->d);
-    mj_comPos(fx->m, fx->d);
-    mj_comVel(fx->m, fx->d);
-    mj_rne(fx->m, fx->d, 1, fx->res_nv.data());
-    benchmark::DoNotOptimize(fx->res_nv.data());
+    set_mj(*mj, s);
+    std::copy(mj->qacc[s].begin(), mj->qacc[s].end(), mj->d->qacc);
+    mj_kinematics(mj->m, mj->d);
+    mj_comPos(mj->m, mj->d);
+    mj_comVel(mj->m, mj->d);
+    mj_rne(mj->m, mj->d, 1, mj->res_nv.data());
+    benchmark::DoNotOptimize(mj->res_nv.data());
     s = (s + 1) % kStates;
   }
 }
@@ -244,19 +336,19 @@ void ours_aba(benchmark::State& st) {
     s = (s + 1) % kStates;
   }
 }
-void mj_aba(benchmark::State& st) {
+void mj_aba(benchmark::State& st, MjSide* mj) {
   int s = 0;
-  mjModel* m = fx->m;
-  mjData* d = fx->d;
+  mjModel* m = mj->m;
+  mjData* d = mj->d;
   for (auto _ : st) {
-    set_mj(s);
+    set_mj(*mj, s);
     mj_kinematics(m, d);
     mj_comPos(m, d);
     mj_crb(m, d);
     mj_factorM(m, d);
     mj_comVel(m, d);
     mj_rne(m, d, 0, d->qfrc_bias);
-    mju_sub(d->qacc, fx->qfrc[s].data(), d->qfrc_bias, m->nv);
+    mju_sub(d->qacc, mj->qfrc[s].data(), d->qfrc_bias, m->nv);
     mj_solveM(m, d, d->qacc, d->qacc, 1);
     benchmark::DoNotOptimize(d->qacc);
     s = (s + 1) % kStates;
@@ -277,17 +369,18 @@ void ours_jacobians(benchmark::State& st) {
     benchmark::ClobberMemory();
   }
 }
-void mj_jacobians(benchmark::State& st) {
-  set_mj(0);
-  mj_kinematics(fx->m, fx->d);
-  mj_comPos(fx->m, fx->d);
+void mj_jacobians(benchmark::State& st, MjSide* mj) {
+  set_mj(*mj, 0);
+  mj_kinematics(mj->m, mj->d);
+  mj_comPos(mj->m, mj->d);
   for (auto _ : st) {
-    for (int b : fx->foot_bodies) {
-      mj_jac(fx->m, fx->d, fx->jacp.data(), fx->jacr.data(), fx->d->xpos + 3 * b, b);
-      benchmark::DoNotOptimize(fx->jacp.data());
+    for (std::size_t f = 0; f < mj->foot_bodies.size(); ++f) {
+      const Eigen::Vector3d p = foot_point(*mj, f);
+      mj_jac(mj->m, mj->d, mj->jacp.data(), mj->jacr.data(), p.data(), mj->foot_bodies[f]);
+      benchmark::DoNotOptimize(mj->jacp.data());
     }
-    mj_jacBody(fx->m, fx->d, fx->jacp.data(), fx->jacr.data(), fx->base_body);
-    benchmark::DoNotOptimize(fx->jacp.data());
+    mj_jacBody(mj->m, mj->d, mj->jacp.data(), mj->jacr.data(), mj->base_body);
+    benchmark::DoNotOptimize(mj->jacp.data());
     benchmark::ClobberMemory();
   }
 }
@@ -305,16 +398,16 @@ void ours_factor_solve(benchmark::State& st) {
     benchmark::ClobberMemory();
   }
 }
-void mj_factor_solve(benchmark::State& st) {
-  set_mj(0);
-  mj_kinematics(fx->m, fx->d);
-  mj_comPos(fx->m, fx->d);
-  mj_crb(fx->m, fx->d);
+void mj_factor_solve(benchmark::State& st, MjSide* mj) {
+  set_mj(*mj, 0);
+  mj_kinematics(mj->m, mj->d);
+  mj_comPos(mj->m, mj->d);
+  mj_crb(mj->m, mj->d);
   for (auto _ : st) {
-    std::copy(fx->qfrc[0].begin(), fx->qfrc[0].end(), fx->res_nv.begin());
-    mj_factorM(fx->m, fx->d);
-    mj_solveM(fx->m, fx->d, fx->res_nv.data(), fx->res_nv.data(), 1);
-    benchmark::DoNotOptimize(fx->res_nv.data());
+    std::copy(mj->qfrc[0].begin(), mj->qfrc[0].end(), mj->res_nv.begin());
+    mj_factorM(mj->m, mj->d);
+    mj_solveM(mj->m, mj->d, mj->res_nv.data(), mj->res_nv.data(), 1);
+    benchmark::DoNotOptimize(mj->res_nv.data());
     benchmark::ClobberMemory();
   }
 }
@@ -332,30 +425,42 @@ void ours_bundle(benchmark::State& st) {
     s = (s + 1) % kStates;
   }
 }
-void mj_bundle(benchmark::State& st) {
+void mj_bundle(benchmark::State& st, MjSide* mj) {
   int s = 0;
-  mjModel* m = fx->m;
-  mjData* d = fx->d;
+  mjModel* m = mj->m;
+  mjData* d = mj->d;
   double acc[6];
   for (auto _ : st) {
-    set_mj(s);
+    set_mj(*mj, s);
     mj_kinematics(m, d);
     mj_comPos(m, d);
     mj_crb(m, d);
     mj_comVel(m, d);
     mj_rne(m, d, 0, d->qfrc_bias);
-    for (int b : fx->foot_bodies) {
-      mj_jac(m, d, fx->jacp.data(), fx->jacr.data(), d->xpos + 3 * b, b);
-      benchmark::DoNotOptimize(fx->jacp.data());
+    for (std::size_t f = 0; f < mj->foot_bodies.size(); ++f) {
+      const Eigen::Vector3d p = foot_point(*mj, f);
+      mj_jac(m, d, mj->jacp.data(), mj->jacr.data(), p.data(), mj->foot_bodies[f]);
+      benchmark::DoNotOptimize(mj->jacp.data());
     }
-    mj_jacBody(m, d, fx->jacp.data(), fx->jacr.data(), fx->base_body);
+    mj_jacBody(m, d, mj->jacp.data(), mj->jacr.data(), mj->base_body);
     mju_zero(d->qacc, m->nv);
     mj_rnePostConstraint(m, d);
-    for (int b : fx->foot_bodies) {
+    for (std::size_t f = 0; f < mj->foot_bodies.size(); ++f) {
+      const int b = mj->foot_bodies[f];
       mj_objectAcceleration(m, d, mjOBJ_XBODY, b, acc, 0);
+      if (!mj->foot_offset[f].isZero()) {
+        // A foot fused into its shank: the point's acceleration a + alpha x r + w x (w x r).
+        double vel[6];
+        mj_objectVelocity(m, d, mjOBJ_XBODY, b, vel, 0);
+        const Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>> R(d->xmat + 9 * b);
+        const Eigen::Vector3d r = R * mj->foot_offset[f];
+        const Eigen::Map<const Eigen::Vector3d> w(vel), alpha(acc);
+        Eigen::Map<Eigen::Vector3d> lin(acc + 3);
+        lin += alpha.cross(r) + w.cross(w.cross(r));
+      }
       benchmark::DoNotOptimize(acc);
     }
-    mj_objectAcceleration(m, d, mjOBJ_XBODY, fx->base_body, acc, 0);
+    mj_objectAcceleration(m, d, mjOBJ_XBODY, mj->base_body, acc, 0);
     benchmark::DoNotOptimize(acc);
     s = (s + 1) % kStates;
   }
@@ -365,7 +470,7 @@ void mj_bundle(benchmark::State& st) {
 struct Pair {
   const char* name;
   void (*ours)(benchmark::State&);
-  void (*theirs)(benchmark::State&);
+  void (*theirs)(benchmark::State&, MjSide*);
 };
 const Pair kPairs[] = {
     {"fk", ours_fk, mj_fk},
@@ -404,42 +509,53 @@ int main(int argc, char** argv) {
     --argc;
   }
   setup(path);
+  MjSide* const sides[2] = {&fx->mj, &fx->fused};
   for (const Pair& p : kPairs) {
-    for (int side = 0; side < 2; ++side) {
-      const std::string name = std::string(side == 0 ? "ours/" : "mujoco/") + p.name;
-      benchmark::RegisterBenchmark(name.c_str(), side == 0 ? p.ours : p.theirs)
-          ->Unit(benchmark::kMicrosecond)
-          ->Repetitions(15)
-          ->ReportAggregatesOnly(true)
-          ->MinTime(0.05);
+    benchmark::RegisterBenchmark((std::string("ours/") + p.name).c_str(), p.ours)
+        ->Unit(benchmark::kMicrosecond)->Repetitions(15)->ReportAggregatesOnly(true)->MinTime(0.05);
+    for (MjSide* side : sides) {
+      benchmark::RegisterBenchmark((std::string(side->prefix) + "/" + p.name).c_str(), p.theirs, side)
+          ->Unit(benchmark::kMicrosecond)->Repetitions(15)->ReportAggregatesOnly(true)->MinTime(0.05);
     }
   }
   benchmark::Initialize(&argc, argv);
   MedianCollector reporter;
   benchmark::RunSpecifiedBenchmarks(&reporter);
-  std::printf("\nmodel %s: nq %d nv %d bodies %d (MuJoCo nbody %d)\n", path.c_str(), fx->model.nq,
-              fx->model.nv, fx->model.nbodies, fx->m->nbody);
+  std::printf("\nmodel %s: nq %d nv %d, ours %d moving bodies; MuJoCo nbody (with the world) %d with fixed links kept, %d "
+              "fused\n",
+              path.c_str(), fx->model.nq, fx->model.nv, fx->model.nbodies, fx->mj.m->nbody, fx->fused.m->nbody);
+  auto has = [&](const std::string& k) { return reporter.medians.count(k) > 0; };
   std::printf("wall-clock medians (include other tenants' time slices on a shared VM):\n");
   for (const Pair& p : kPairs) {
-    const std::string o = std::string("ours/") + p.name, t = std::string("mujoco/") + p.name;
-    if (reporter.wall_medians.count(o) && reporter.wall_medians.count(t)) {
-      std::printf("  %-16s ours %.4f us, mujoco %.4f us\n", p.name, reporter.wall_medians[o], reporter.wall_medians[t]);
-    }
+    const std::string o = std::string("ours/") + p.name, t = std::string("mujoco/") + p.name,
+                      f = std::string("mujoco_fused/") + p.name;
+    if (has(o) && has(t) && has(f))
+      std::printf("  %-16s ours %.4f us, mujoco %.4f us, mujoco_fused %.4f us\n", p.name, reporter.wall_medians[o],
+                  reporter.wall_medians[t], reporter.wall_medians[f]);
   }
   std::printf("CPU-time medians of %d repetitions:\n", 15);
+  std::printf("FIGURE dynamics.bodies.ours %d count\n", fx->model.nbodies);
+  std::printf("FIGURE dynamics.bodies.mujoco %d count\n", fx->mj.m->nbody - 1);
+  std::printf("FIGURE dynamics.bodies.mujoco_fused %d count\n", fx->fused.m->nbody - 1);
   for (const Pair& p : kPairs) {
-    const std::string o = std::string("ours/") + p.name, t = std::string("mujoco/") + p.name;
-    if (reporter.medians.count(o)) std::printf("FIGURE dynamics.%s.median %.4f us\n", p.name, reporter.medians[o]);
-    if (reporter.medians.count(t)) std::printf("FIGURE dynamics.mujoco_%s.median %.4f us\n", p.name, reporter.medians[t]);
-  }
-  for (const Pair& p : kPairs) {
-    const std::string o = std::string("ours/") + p.name, t = std::string("mujoco/") + p.name;
-    if (reporter.medians.count(o) && reporter.medians.count(t)) {
-      std::printf("FIGURE ratio_vs_mujoco.%s %.3f ratio\n", p.name, reporter.medians[o] / reporter.medians[t]);
+    for (const char* side : {"ours", "mujoco", "mujoco_fused"}) {
+      const std::string k = std::string(side) + "/" + p.name;
+      if (!has(k)) continue;
+      if (std::string(side) == "ours") std::printf("FIGURE dynamics.%s.median %.4f us\n", p.name, reporter.medians[k]);
+      else std::printf("FIGURE dynamics.%s_%s.median %.4f us\n", side, p.name, reporter.medians[k]);
     }
   }
-  mj_deleteData(fx->d);
-  mj_deleteModel(fx->m);
+  for (const char* side : {"mujoco", "mujoco_fused"}) {
+    for (const Pair& p : kPairs) {
+      const std::string o = std::string("ours/") + p.name, t = std::string(side) + "/" + p.name;
+      if (has(o) && has(t))
+        std::printf("FIGURE ratio_vs_%s.%s %.3f ratio\n", side, p.name, reporter.medians[o] / reporter.medians[t]);
+    }
+  }
+  for (MjSide* side : sides) {
+    mj_deleteData(side->d);
+    mj_deleteModel(side->m);
+  }
   benchmark::Shutdown();
   return 0;
 }
