@@ -11,13 +11,20 @@ target_include_directories(test_hqp PRIVATE ${PROJECT_SOURCE_DIR}/tests/controll
 target_compile_definitions(test_hqp PRIVATE LEGD_TEST_PLUGIN_HQP="$<TARGET_FILE:hqp>")
 add_dependencies(test_hqp hqp)
 
-# The HQP walks the crawl in MuJoCo (tools/scenario/scenarios/hqp_walk.yaml, short form:
-# three cycles), through legd-scenario with the hqp plugin. Label `scenario`.
+# In MuJoCo through legd-scenario (label `scenario`): the HQP walks the crawl
+# (hqp_walk.yaml, short form: three cycles), and Fig. 4's push on both controllers with the
+# Table 2 gains (fig4_push.yaml: impedance_qp's K_d,z e_z within 10 % of 30 N;
+# fig4_hqp_push.yaml: the HQP's estimate, reported). tools/scenario/fig4.sh plots the pair.
 if(TARGET legd-scenario)
-  add_test(NAME scenario.hqp_walk
-           COMMAND legd-scenario ${PROJECT_SOURCE_DIR}/tools/scenario/scenarios/hqp_walk.yaml
-                   --short --plugin $<TARGET_FILE:hqp> --out ${CMAKE_CURRENT_BINARY_DIR}
-           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(scenario.hqp_walk PROPERTIES TIMEOUT 300 LABELS scenario
-                       ENVIRONMENT "LEGD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  foreach(run IN ITEMS "hqp_walk|hqp" "fig4_hqp_push|hqp" "fig4_push|impedance_qp")
+    string(REPLACE "|" ";" parts "${run}")
+    list(GET parts 0 name)
+    list(GET parts 1 plugin)
+    add_test(NAME scenario.${name}
+             COMMAND legd-scenario ${PROJECT_SOURCE_DIR}/tools/scenario/scenarios/${name}.yaml
+                     --short --plugin $<TARGET_FILE:${plugin}> --out ${CMAKE_CURRENT_BINARY_DIR}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+    set_tests_properties(scenario.${name} PROPERTIES TIMEOUT 300 LABELS scenario
+                         ENVIRONMENT "LEGD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
 endif()
