@@ -11,6 +11,16 @@ target_include_directories(test_hqp PRIVATE ${PROJECT_SOURCE_DIR}/tests/controll
 target_compile_definitions(test_hqp PRIVATE LEGD_TEST_PLUGIN_HQP="$<TARGET_FILE:hqp>")
 add_dependencies(test_hqp hqp)
 
+# In the daemon (DaemonCore with the simulated robot, estimator, validator): walks.
+if(TARGET legd::daemon_app AND TARGET legd::sim_can)
+  legd_add_test(test_hqp_daemon SOURCES daemon_test.cpp
+    LIBS legd::daemon_app legd::sim_can legd::sim legd::dynamics_urdf legd::test_support
+    LABELS daemon)
+  target_include_directories(test_hqp_daemon PRIVATE ${PROJECT_SOURCE_DIR}/tests/daemon/app)
+  target_compile_definitions(test_hqp_daemon PRIVATE LEGD_TEST_PLUGIN_HQP="$<TARGET_FILE:hqp>")
+  add_dependencies(test_hqp_daemon hqp)
+endif()
+
 # In MuJoCo through legd-scenario (label `scenario`): the HQP walks the crawl
 # (hqp_walk.yaml, short form: three cycles), and Fig. 4's push on both controllers with the
 # Table 2 gains (fig4_push.yaml: impedance_qp's K_d,z e_z within 10 % of 30 N;
