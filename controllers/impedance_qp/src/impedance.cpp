@@ -1,5 +1,6 @@
 #include "legd/impedance_qp/impedance.hpp"
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
@@ -10,6 +11,48 @@ template <int N>
 Eigen::Matrix<double, N, N> robust_inverse(const Eigen::Matrix<double, N, N>& A,
                                            double relative_damping) noexcept {
   using MatN = Eigen::Matrix<double, N, N>;
+  using VecN = Eigen::Matrix<double, N, 1>;
+  // Fast path, the same matrix to rounding: for a symmetric positive definite A,
+  // sum_i s_i / (s_i^2 + delta^2) u_i u_i' = (A^2 + delta^2 1)^-1 A (A and A^2 + delta^2 1
+  // share their eigenvectors; no eigenvalue is clamped), one Cholesky solve, given s_max
+  // for delta. s_max by power iteration: its Rayleigh quotient converges as (s_2/s_1)^2k
+  // and has to settle to 1e-15 within 24 steps. The clamp (and so the eigenvectors) is
+  // needed only for a nearly singular A (a stretched swing leg): the fast path is taken
+  // when A's Cholesky pivots are all above 1e-3 s_max, and the eigen-decomposition below
+  // otherwise.
+  {
+    int start = 0;
+    A.diagonal().maxCoeff(&start);
+    VecN x = A.col(start);
+    double rho = 0.0;
+    bool converged = false;
+    for (int it = 0; it < 24 && !converged; ++it) {
+      const double nx = x.norm();
+      if (!(nx > 0.0)) break;
+      x /= nx;
+      const VecN y = A * x;
+      const double r = x.dot(y);
+      converged = it > 0 && std::abs(r - rho) <= 1e-15 * std::abs(r);
+      rho = r;
+      x = y;
+    }
+    const Eigen::LLT<MatN> pd(A);
+    bool ok = converged && rho > 0.0 && pd.info() == Eigen::Success;
+    if (ok) {
+      const double min_pivot2 = pd.matrixLLT().diagonal().cwiseAbs2().minCoeff();
+      ok = min_pivot2 > 1e-3 * rho;
+    }
+    if (ok) {
+      const double delta = relative_damping * rho;
+      MatN B = A * A;
+      B.diagonal().array() += delta * delta;
+      const Eigen::LLT<MatN> llt(B);
+      if (llt.info() == Eigen::Success) {
+        const MatN out = llt.solve(A);
+        return 0.5 * (out + out.transpose());
+      }
+    }
+  }
   Eigen::SelfAdjointEigenSolver<MatN> eig(A);
   const auto& s = eig.eigenvalues();
   const double s_max = std::max(s.cwiseAbs().maxCoeff(), 1e-300);
