@@ -67,6 +67,19 @@ Status Solver::solve_once(const Problem& p, bool warm) {
   const int n_eq = dims_.n_eq;
   const int n_in = dims_.n_in;
   if (!factorize_hessian(p)) return Status::kNotConvex;
+  // A warm start from an empty active set (the last solve ended with nothing active) and no
+  // equality: if the unconstrained minimiser is inside every constraint by a margin, it is
+  // the answer (the dual method would stop at once; its set-up is skipped). Cold starts,
+  // the general case, go the full way.
+  if (!warm && try_interior_ && n_eq == 0 && unconstrained_is_interior(p)) {
+    q_ = 0;
+    q_eq_ = 0;
+    relaxed_ = 0;
+    n_dependent_eq_ = 0;
+    write_outputs(p);
+    return Status::kOptimal;
+  }
+  start_unconstrained();
   std::memset(is_active_.data(), 0, 2 * idx(n_eq + n_in + n));
   std::fill(threshold_.begin(), threshold_.end(), settings_.primal_tolerance);
   relaxed_ = 0;

@@ -13,6 +13,7 @@
 namespace legd::qp {
 
 using detail::Givens;
+using detail::idx;
 
 bool Solver::factorize_hessian(const Problem& problem) {
   const int n = dims_.n;
@@ -29,11 +30,63 @@ bool Solver::factorize_hessian(const Problem& problem) {
     hi = std::max(hi, l[i * n + i]);
   }
   condition_estimate_ = (hi / lo) * (hi / lo);  // a lower bound on cond(H)
-  // Start with no active constraint: Q = I, J = L^-T.
-  detail::inverse_transpose_lower(l, J_.data(), n);
+  return true;
+}
+
+void Solver::start_unconstrained() {
+  // No active constraint: Q = I, J = L^-T.
+  detail::inverse_transpose_lower(L_.data(), J_.data(), dims_.n);
   q_ = 0;
   j_triangular_ = true;
-  return true;
+}
+
+// x = -H^-1 g from the Cholesky factor (forward, then back substitution), refined once
+// as the polish would be when H is ill-conditioned; true, with x_ set, if every row and
+// bound holds with a slack of at least kInteriorMargin per unit normal (ten times the
+// primal tolerance): then the dual method would stop at once, at this x, with nothing
+// active. A zero row is left to the full method (it decides feasibility there).
+bool Solver::unconstrained_is_interior(const Problem& p) {
+  const int n = dims_.n;
+  const double* l = L_.data();
+  double* x = x_.data();
+  auto solve_h = [&](double* v) {  // v <- H^-1 v
+    for (int j = 0; j < n; ++j) {
+      const double* lj = l + j * n;
+      v[j] /= lj[j];
+      for (int i = j + 1; i < n; ++i) v[i] -= lj[i] * v[j];
+    }
+    for (int j = n - 1; j >= 0; --j) {
+      const double* lj = l + j * n;
+      v[j] = (v[j] - detail::dot(lj + j + 1, v + j + 1, n - j - 1)) / lj[j];
+    }
+  };
+  for (int i = 0; i < n; ++i) x[i] = -p.g[i];
+  solve_h(x);
+  if (settings_.polish && condition_estimate_ > settings_.refine_above_condition) {
+    double* rho = z_.data();  // -(H x + g), H from its lower triangle
+    for (int i = 0; i < n; ++i) rho[i] = -p.g[i];
+    const double* h = p.H.data();
+    for (int j = 0; j < n; ++j) {
+      const double* hj = h + j * n;
+      rho[j] -= hj[j] * x[j] + detail::dot(hj + j + 1, x + j + 1, n - j - 1);
+      detail::axpy(-x[j], hj + j + 1, rho + j + 1, n - j - 1);
+    }
+    solve_h(rho);
+    detail::axpy(1.0, rho, x, n);
+  }
+  const double margin = kInteriorMargin * settings_.primal_tolerance;
+  const int n_in = dims_.n_in;
+  for (int i = 0; i < n_in; ++i) {
+    const double* a = p.A_in.data() + idx(i) * idx(n);
+    const double norm = std::sqrt(detail::dot(a, a, n));
+    if (!(norm > 0.0)) return false;
+    const double ax = detail::dot(a, x, n);
+    if (!((ax - p.lb_in[i]) >= margin * norm) || !((p.ub_in[i] - ax) >= margin * norm)) return false;
+  }
+  for (int i = 0; i < n; ++i) {
+    if (!((x[i] - p.lb[i]) >= margin) || !((p.ub[i] - x[i]) >= margin)) return false;
+  }
+  return x_.head(n).allFinite();
 }
 
 // d = J' n+ on entry (overwritten). One Householder reflection of J's columns q..n-1,

@@ -93,7 +93,9 @@ Status Solver::solve(const Problem& problem, Start start) {
   }
   dims_ = problem.dimensions();
   const bool warm = start == Start::kWarm && previous_count_ > 0 && previous_dims_ == dims_;
+  try_interior_ = start == Start::kWarm && previous_count_ == 0;
   status = solve_once(problem, warm);
+  try_interior_ = false;
   if (warm && status != Status::kOptimal && status != Status::kNotConvex) {
     // The warm active set led somewhere unexpected: repeat from scratch (docs/qp.md).
     warm_fell_back_ = true;

@@ -120,6 +120,39 @@ TEST(QpWarmStart, LargeJumpsStillAgree) {
   EXPECT_EQ(t.fell_back, 0);
 }
 
+TEST(QpWarmStart, InteriorShortcutAgreesAcrossTheBoundary) {
+  // A warm start after a solve with nothing active may return the unconstrained minimiser
+  // at once (docs/qp.md, "Interior shortcut"). Move that minimiser from deep inside a row
+  // and a bound, through the shortcut's margin, to outside and back: the warm answer must
+  // be the cold one on every step, also where the slack is below or near the margin.
+  std::mt19937_64 rng(5);
+  const Eigen::MatrixXd h = testing::random_spd(3, 1e3, rng);
+  Solver cold({3, 0, 1});
+  Solver warm({3, 0, 1});
+  Totals t;
+  Problem p({3, 0, 1});
+  p.H = h;
+  p.A_in << 1.0, -2.0, 0.5;
+  p.lb_in[0] = -1.0;
+  p.ub_in[0] = 1.0;
+  p.lb.setConstant(-0.8);
+  p.ub.setConstant(0.8);
+  const Eigen::Vector3d direction(0.3, -0.9, 0.2);
+  int step = 0;
+  for (int pass = 0; pass < 2; ++pass) {
+    for (int i = -400; i <= 400; ++i, ++step) {
+      const double s = (pass == 0 ? i : -i) * 2.5e-3;  // 0 .. +-1 and back, fine steps
+      const Eigen::Vector3d x_free = s * direction;
+      p.g = -(h.selfadjointView<Eigen::Lower>() * x_free);
+      compare(p, cold, warm, t, step);
+    }
+  }
+  // The row binds for |s| > 1/2.2 (a.x = 2.2 s), a bound for |s| > 0.8/0.9: part of the
+  // path is outside, and it crosses the margin four times.
+  EXPECT_GT(t.cold_iterations, 0);
+  EXPECT_EQ(t.fell_back, 0);
+}
+
 TEST(QpWarmStart, NoWarmStartAcrossSizesOrAfterFailure) {
   Solver s({4, 0, 2});
   Problem a({2, 0, 0});

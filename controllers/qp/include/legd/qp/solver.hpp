@@ -37,7 +37,9 @@ class Solver {
   /// Real-time safe: no allocation, no exception, no log, no system call.
   /// With Start::kWarm the active set of the previous optimal solve (same dimensions) is
   /// re-added first; should that lead anywhere but kOptimal the solve is repeated cold,
-  /// so a warm start never changes the verdict (but may cost up to two solves).
+  /// so a warm start never changes the verdict (but may cost up to two solves). A warm
+  /// start from an empty set (no equalities) first tries the unconstrained minimiser: if
+  /// it lies inside every constraint by 10 x the primal tolerance it is returned at once.
   Status solve(const Problem& problem, Start start = Start::kCold);
 
   /// Forgets the active set kept for the next warm start. Real-time safe.
@@ -83,6 +85,10 @@ class Solver {
   Status solve_once(const Problem& problem, bool warm);
   Status check_input(const Problem& problem) const;
   bool factorize_hessian(const Problem& problem);
+  void start_unconstrained();
+  bool unconstrained_is_interior(const Problem& problem);
+  static constexpr double kInteriorMargin = 10.0;  // x primal_tolerance: the shortcut's slack
+  bool try_interior_ = false;  // this solve is a warm start from an empty active set
   void constraint_normal_product(const Problem& problem, int code, double* d) const;
   double constraint_slack(const Problem& problem, int code) const;
   double constraint_rhs(const Problem& problem, int code) const;
