@@ -26,7 +26,8 @@ if ! command -v gnuplot >/dev/null; then
   echo "fig4.sh: gnuplot is not installed (tools/install-deps.sh installs it): no PNG" >&2
   exit 1
 fi
-# CSV columns (docs/scenarios.md): 1 t, 8 e_z [m], 12 K_z e_z, 38 push_fz [N].
+# CSV columns by name (docs/scenarios.md): t, e_z [m], push_fz [N]; K_d,z e_z from e_z
+# and each controller's K_d,z (Table 2: 500 N/m proposed, 40 1/s^2 HQP).
 gnuplot <<GP
 set terminal pngcairo size 1000,800 font ",10"
 set output "$out/fig4.png"
@@ -36,12 +37,12 @@ set grid
 set multiplot layout 2,1 title "Fig. 4 (Xin et al. 2020): 30 N down on the standing torso, Table 2 gains"
 set ylabel "push, estimate -K_{d,z} e_z"
 set xlabel "t [s]"
-plot "$out/fig4_push.csv" u 1:(-\$38) w l lw 2 t "push (down) [N]", \
-     "" u 1:(-\$12) w l t "proposed: -K_{d,z} e_z [N] (K_{d,z} = 500 N/m)", \
-     "$out/fig4_hqp_push.csv" u 1:(-\$12) w l t "HQP: -K_{d,z} e_z (K_{d,z} = 40 1/s^2)"
+plot "$out/fig4_push.csv" u "t":(-column("push_fz")) w l lw 2 t "push (down) [N]", \
+     "" u "t":(-500*column("e_z")) w l t "proposed: -K_{d,z} e_z [N] (K_{d,z} = 500 N/m)", \
+     "$out/fig4_hqp_push.csv" u "t":(-40*column("e_z")) w l t "HQP: -K_{d,z} e_z (K_{d,z} = 40 1/s^2)"
 set ylabel "torso height error e_z [mm]"
-plot "$out/fig4_push.csv" u 1:(1000*\$8) w l t "proposed", \
-     "$out/fig4_hqp_push.csv" u 1:(1000*\$8) w l t "HQP"
+plot "$out/fig4_push.csv" u "t":(1000*column("e_z")) w l t "proposed", \
+     "$out/fig4_hqp_push.csv" u "t":(1000*column("e_z")) w l t "HQP"
 unset multiplot
 GP
 echo "plot: $out/fig4.png"
