@@ -2,11 +2,14 @@
 # walk.yaml: 0.1 m/s forward for 20 s on flat ground, the same gait and criteria, plus no
 # failed QP. Run with the hqp plugin:
 #   legd-scenario hqp_walk.yaml --plugin <build>/controllers/hqp/libhqp.so
-# In ctest (label scenario, tests/controllers/hqp) with --short: 3 crawl cycles.
+# In ctest (label scenario, tests/controllers/hqp) with --short: 3 crawl cycles. As the
+# terrain scenarios: the estimator on the simulator's noisy sensors, the robot perturbed.
 name: hqp_walk
 duration: 21.0        # walk from 1 s to 21 s
 short_duration: 9.4   # 3 crawl cycles (period 2.8 s)
 seed: 1
+state: estimated
+model_error: {mass: 0.10, com: 0.02, inertia: 0.10}
 initial_state: standing
 robot_config: config/legd.yaml
 controller_config: controllers/hqp/hqp.yaml
