@@ -26,6 +26,14 @@ if ! command -v gnuplot >/dev/null; then
   echo "fig4.sh: gnuplot is not installed (tools/install-deps.sh installs it): no PNG" >&2
   exit 1
 fi
+for csv in "$out/fig4_push.csv" "$out/fig4_hqp_push.csv"; do
+  for column in t e_z push_fz; do  # gnuplot only warns about a missing column
+    if ! head -n 1 "$csv" | tr ',' '\n' | grep -qx "$column"; then
+      echo "fig4.sh: $csv: no column '$column' (docs/scenarios.md, CSV columns)" >&2
+      exit 1
+    fi
+  done
+done
 # CSV columns by name (docs/scenarios.md): t, e_z [m], push_fz [N]; K_d,z e_z from e_z
 # and each controller's K_d,z (Table 2: 500 N/m proposed, 40 1/s^2 HQP).
 gnuplot <<GP

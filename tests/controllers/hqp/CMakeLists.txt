@@ -37,4 +37,12 @@ if(TARGET legd-scenario)
     set_tests_properties(scenario.${name} PROPERTIES TIMEOUT 300 LABELS scenario
                          ENVIRONMENT "LEGD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
   endforeach()
+  # The Fig. 4 plot itself: fig4.sh runs both full pushes and writes one PNG; it reads the
+  # CSV's columns by name and fails if one is missing (a renamed column shows here).
+  add_test(NAME scenario.fig4_plot
+           COMMAND ${CMAKE_COMMAND} -DSCRIPT=${PROJECT_SOURCE_DIR}/tools/scenario/fig4.sh
+                   -DBUILD=${PROJECT_BINARY_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/fig4
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_fig4.cmake)
+  set_tests_properties(scenario.fig4_plot PROPERTIES TIMEOUT 300 LABELS scenario
+                       ENVIRONMENT "LEGD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
 endif()

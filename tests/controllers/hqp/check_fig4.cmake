@@ -1,0 +1,27 @@
+# scenario.fig4_plot: tools/scenario/fig4.sh BUILD OUT must exit 0, print both pushes'
+# PASS lines and write OUT/fig4.png (a PNG, not empty).
+file(REMOVE "${OUT}/fig4.png")
+execute_process(COMMAND "${SCRIPT}" "${BUILD}" "${OUT}" RESULT_VARIABLE rc OUTPUT_VARIABLE out
+                ERROR_VARIABLE err)
+message("${out}${err}")
+if(NOT rc EQUAL 0)
+  message(FATAL_ERROR "fig4.sh exited ${rc}")
+endif()
+foreach(line IN ITEMS "PASS fig4_push\n" "PASS fig4_hqp_push\n" "FIGURE fig4_push.kz_ez_push "
+                      "FIGURE fig4_hqp_push.kz_ez_push ")
+  string(FIND "${out}" "${line}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "fig4.sh printed no '${line}'")
+  endif()
+endforeach()
+if(NOT EXISTS "${OUT}/fig4.png")
+  message(FATAL_ERROR "fig4.sh wrote no ${OUT}/fig4.png")
+endif()
+file(READ "${OUT}/fig4.png" magic LIMIT 8 HEX)
+if(NOT magic STREQUAL "89504e470d0a1a0a")
+  message(FATAL_ERROR "${OUT}/fig4.png is not a PNG (starts with ${magic})")
+endif()
+file(SIZE "${OUT}/fig4.png" size)
+if(size LESS 10000)
+  message(FATAL_ERROR "${OUT}/fig4.png has only ${size} bytes")
+endif()
