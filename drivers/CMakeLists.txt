@@ -12,5 +12,5 @@ if("config" IN_LIST LEGD_COMPONENTS)
     SOURCES src/bus_budget.cpp src/robot_interface.cpp
     DEPS legd::drivers legd::config)
   legd_add_executable(legd-bus-budget SOURCES tools/bus_budget_main.cpp
-                      DEPS legd::drivers_robot)
+                      DEPS legd::drivers_robot legd::cli legd::paths)
 endif()

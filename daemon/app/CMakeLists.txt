@@ -4,7 +4,6 @@
 if(NOT TARGET legd::controller_loader OR NOT TARGET legd::drivers_robot)
   return()
 endif()
-find_package(CLI11 CONFIG QUIET)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SYSTEMD REQUIRED IMPORTED_TARGET libsystemd)
 
@@ -14,7 +13,4 @@ legd_add_library(daemon_app STATIC
        legd::lcmtypes legd::config legd::dynamics legd::common Threads::Threads PkgConfig::SYSTEMD)
 
 legd_add_executable(legd SOURCES src/main.cpp
-  DEPS legd::daemon_app legd::dynamics_urdf legd::common PkgConfig::SYSTEMD)
-if(TARGET CLI11::CLI11)
-  target_link_libraries(legd PRIVATE CLI11::CLI11)
-endif()
+  DEPS legd::daemon_app legd::dynamics_urdf legd::common legd::cli legd::paths PkgConfig::SYSTEMD)

@@ -1,33 +1,31 @@
-// legd-bus-budget <config.yaml> [-v]: the worst-case load of every CAN bus of a
+// legd-bus-budget [--config FILE] [-v]: the worst-case load of every CAN bus of a
 // configuration, one `FIGURE can.bus_load.<bus> <load> %` line per bus on stdout; with
 // -v also each bus's frames per tick. Exit status: 0 all buses within the 80 % limit,
-// 1 a bus over it (the reason on stderr), 2 bad arguments or a configuration that does
-// not load.
+// 1 a bus over it (the reason on stderr) or a configuration that does not load, 2 bad
+// arguments (docs/cli.md).
 #include <cstdio>
 #include <exception>
 #include <string>
 
+#include "legd/common/cli.hpp"
+#include "legd/common/paths.hpp"
 #include "legd/config/config.hpp"
 #include "legd/drivers/bus_budget.hpp"
 
 int main(int argc, char** argv) {
-  std::string file;
+  std::string file = legd::paths::default_config().string();
   bool verbose = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string arg = argv[i];
-    if (arg == "-v" || arg == "--verbose") {
-      verbose = true;
-    } else if (file.empty() && !arg.empty() && arg[0] != '-') {
-      file = arg;
-    } else {
-      file.clear();
-      break;
-    }
-  }
-  if (file.empty()) {
-    std::fprintf(stderr, "usage: legd-bus-budget <config.yaml> [-v]\n");
-    return 2;
-  }
+  CLI::App app;
+  legd::cli::setup(app, "legd-bus-budget",
+                   "The worst-case load of every CAN bus of a configuration: one "
+                   "'FIGURE can.bus_load.<bus> <load> %' line per bus on stdout, checked against the 80 % "
+                   "limit (docs/can-protocol.md).",
+                   "  0  every bus within the limit\n"
+                   "  1  a bus over it (the reason on stderr), or the configuration does not load\n"
+                   "  2  usage error\n");
+  legd::cli::add_config(app, file);
+  app.add_flag("-v,--verbose", verbose, "also each bus's bit rates and frames per tick");
+  if (const auto status = legd::cli::parse(app, argc, argv)) return *status;
   try {
     const legd::config::Config config = legd::config::load_config(file);
     const auto loads = legd::drivers::compute_bus_loads(config);
@@ -44,11 +42,11 @@ int main(int argc, char** argv) {
       (void)legd::drivers::check_bus_budget(config);
     } catch (const legd::drivers::BusBudgetError& error) {
       std::fprintf(stderr, "legd-bus-budget: %s\n", error.what());
-      return 1;
+      return legd::cli::kExitFailure;
     }
   } catch (const std::exception& error) {
-    std::fprintf(stderr, "legd-bus-budget: %s\n", error.what());
-    return 2;
+    std::fprintf(stderr, "legd-bus-budget: error: %s\n", error.what());
+    return legd::cli::kExitFailure;
   }
   return 0;
 }

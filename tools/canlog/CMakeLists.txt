@@ -7,7 +7,7 @@ if(TARGET legd_drivers)
     DEPS legd::drivers)
 
   legd_add_executable(legd-can-record SOURCES src/record_main.cpp
-                      DEPS legd::canlog legd::drivers)
+                      DEPS legd::canlog legd::drivers legd::cli)
   legd_add_executable(legd-can-replay SOURCES src/replay_main.cpp
-                      DEPS legd::canlog legd::drivers)
+                      DEPS legd::canlog legd::drivers legd::cli)
 endif()

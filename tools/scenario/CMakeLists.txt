@@ -16,8 +16,7 @@ target_include_directories(legd_scenario_runner PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(legd_scenario_runner PUBLIC legd::sim legd::config legd::controller_loader
   legd::estimator legd::dynamics_urdf yaml-cpp Eigen3::Eigen)
 
-legd_add_executable(legd-scenario SOURCES src/main.cpp DEPS legd::scenario_runner)
+legd_add_executable(legd-scenario SOURCES src/main.cpp DEPS legd::scenario_runner legd::cli legd::paths)
 target_compile_definitions(legd-scenario PRIVATE
-  LEGD_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   LEGD_SCENARIO_DEFAULT_PLUGIN="$<TARGET_FILE:impedance_qp>")
 add_dependencies(legd-scenario impedance_qp)

@@ -27,7 +27,7 @@ mkdir -p "$out"
 for name in walk_grid push_walk payload_walk walk_long ice ice_mu03 slope_up slope_down friction_sweep; do
   mkdir -p "$out/$name"
   start=$(date +%s)
-  LEGD_SOURCE_DIR="$root" "$bin" "$root/tools/scenario/scenarios/$name.yaml" "${args[@]}" --out "$out/$name" \
+  LEGD_SOURCE_DIR="$root" "$bin" "$root/tools/scenario/scenarios/$name.yaml" "${args[@]}" --output-dir "$out/$name" \
     > "$out/$name/stdout.txt" 2>&1
   status=$?
   echo "# $name: exit $status, $(( $(date +%s) - start )) s" >> "$out/figures.txt"

@@ -7,6 +7,4 @@ legd_add_library(sim STATIC
   DEPS mujoco::mujoco Eigen3::Eigen
   PRIVATE_DEPS legd::config)
 
-legd_add_executable(legd-sim-demo SOURCES src/demo_main.cpp DEPS legd::sim legd::config)
-target_compile_definitions(legd-sim-demo PRIVATE
-  LEGD_SIM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/legd.yaml")
+legd_add_executable(legd-sim-demo SOURCES src/demo_main.cpp DEPS legd::sim legd::config legd::cli legd::paths)

@@ -7,7 +7,5 @@ if(TARGET legd_sim AND TARGET legd_drivers_robot)
     PRIVATE_DEPS legd::config)
 
   legd_add_executable(legd-sim SOURCES src/sim_main.cpp
-                      DEPS legd::sim_can legd::sim legd::drivers legd::config)
-  target_compile_definitions(legd-sim PRIVATE
-    LEGD_SIM_DEFAULT_CONFIG="${PROJECT_SOURCE_DIR}/config/legd.yaml")
+                      DEPS legd::sim_can legd::sim legd::drivers legd::config legd::cli legd::paths)
 endif()

@@ -2,9 +2,11 @@
 // plugin in a fixed-rate loop on absolute CLOCK_MONOTONIC deadlines, sends the torques
 // back and streams telemetry over LCM (docs/daemon.md, "The program").
 //
-//   legd [--config /etc/legd/legd.yaml] [--plugin FILE] [--plugin-config FILE]
-//        [--iface-prefix vcan | --iface can0=vcan0 ...] [--duration S]
-//        [--development-run] [--journal] [--lockstep MS]
+//   legd [--config FILE] [--plugin FILE] [--plugin-config FILE]
+//        [--iface-prefix PREFIX | --iface BUS=IFACE ...] [--duration S] [--ticks N]
+//        [--requests FILE] [--lockstep MS] [--development-run] [--journal] [--allow-root]
+//
+// (docs/cli.md: the options, help, version and exit statuses all programs share.)
 //
 // --lockstep MS paces the loop by the robot instead of the clock: each tick waits for
 // every reply (at most MS milliseconds), then the next tick starts at once. For the
@@ -30,7 +32,6 @@
 #include <pthread.h>
 #include <systemd/sd-daemon.h>
 
-#include <CLI/CLI.hpp>
 #include <legd_msgs/event_t.hpp>
 #include <atomic>
 #include <cmath>
@@ -43,6 +44,8 @@
 #include <thread>
 #include <vector>
 
+#include "legd/common/cli.hpp"
+#include "legd/common/paths.hpp"
 #include "legd/common/logging.hpp"
 #include "legd/config/config.hpp"
 #include "legd/controller/loader.hpp"
@@ -82,7 +85,7 @@ FileId file_id(const std::string& path) {
 }
 
 struct Options {
-  std::string config = "/etc/legd/legd.yaml";
+  std::string config = legd::paths::default_config().string();
   std::string plugin;
   std::string plugin_config;
   std::string iface_prefix;
@@ -128,26 +131,41 @@ void figure(const char* name, double value, const char* unit) {
 
 int main(int argc, char** argv) {
   Options o;
-  CLI::App app{"legd: the 400 Hz whole-body control daemon (docs/daemon.md)"};
-  app.add_option("--config", o.config, "legd.yaml")->check(CLI::ExistingFile);
-  app.add_option("--plugin", o.plugin, "controller plugin (overrides controller.plugin)");
-  app.add_option("--plugin-config", o.plugin_config, "the plugin's YAML (overrides controller.config)");
-  app.add_option("--iface-prefix", o.iface_prefix, "bus i uses interface <prefix><i> (e.g. vcan)");
-  app.add_option("--iface", o.ifaces, "bus=interface, e.g. can0=vcan0 (repeatable)");
-  app.add_option("--duration", o.duration, "stop after this many seconds (0: until a signal)")
-      ->check(CLI::NonNegativeNumber);
+  CLI::App app;
+  legd::cli::setup(app, "legd",
+                   "The 400 Hz whole-body control daemon: reads the drives and the IMU over SocketCAN, runs the "
+                   "controller plugin on absolute deadlines, sends the commands back and streams telemetry over "
+                   "LCM. SIGHUP reloads the controller; SIGINT/SIGTERM damp the robot for 0.1 s and stop. "
+                   "docs/daemon.md.",
+                   "  0  stopped cleanly (after a signal, --duration or --ticks)\n"
+                   "  1  start-up failed (the file, key or field and the reason on stderr; run as root\n"
+                   "     without --allow-root)\n"
+                   "  2  usage error\n");
+  legd::cli::add_config(app, o.config);
+  app.add_option("--plugin", o.plugin, "controller plugin: a path or a bare name searched in the plugin "
+                                       "directories (overrides controller.plugin)")
+      ->type_name("FILE");
+  app.add_option("--plugin-config", o.plugin_config, "the plugin's YAML (overrides controller.config)")
+      ->type_name("FILE")
+      ->check(legd::cli::existing_file());
+  legd::cli::add_iface_prefix(app, o.iface_prefix);
+  legd::cli::add_iface(app, o.ifaces);
+  legd::cli::add_duration(app, o.duration, "stop after S seconds (default: at SIGINT/SIGTERM)");
+  legd::cli::add_ticks(app, o.ticks, "stop after N ticks");
+  app.add_option("--requests", o.requests, "scripted operator requests by tick (docs/daemon.md)")
+      ->type_name("FILE")
+      ->check(legd::cli::existing_file());
+  app.add_option("--lockstep", o.lockstep_ms,
+                 "pace by the (simulated) robot: wait up to MS ms for every reply, no clock; never on a robot")
+      ->type_name("MS")
+      ->check(legd::cli::positive(60'000));
   app.add_flag("--development-run", o.development_run,
                "arm the drives even if the real-time set-up fails (as loop.development_run)");
   app.add_flag("--journal", o.journal, "log for systemd's journal (no timestamps)");
-  app.add_option("--ticks", o.ticks, "stop after this many ticks (0: no limit)");
-  app.add_option("--requests", o.requests, "scripted operator requests by tick (docs/daemon.md)")
-      ->check(CLI::ExistingFile);
-  app.add_flag("--allow-root", o.allow_root, "run as root (refused otherwise: give the service CAP_SYS_NICE, "
-               "CAP_IPC_LOCK and an rtprio limit instead)");
-  app.add_option("--lockstep", o.lockstep_ms,
-                 "pace by the (simulated) robot: wait up to MS ms for every reply, no clock")
-      ->check(CLI::PositiveNumber);
-  CLI11_PARSE(app, argc, argv);
+  app.add_flag("--allow-root", o.allow_root,
+               "run as root (refused otherwise: the service runs as user legd with CAP_SYS_NICE, CAP_IPC_LOCK "
+               "and an rtprio limit); for test machines and user-mode Linux, never on a robot");
+  if (const auto status = legd::cli::parse(app, argc, argv)) return *status;
 
   using namespace legd;
   if (::geteuid() == 0 && !o.allow_root) {
@@ -164,6 +182,8 @@ int main(int argc, char** argv) {
     auto log = logger("legd");
     if (!o.plugin.empty()) cfg.controller.plugin = o.plugin;
     if (!o.plugin_config.empty()) cfg.controller.config = o.plugin_config;
+    // A bare plugin name is looked for in the plugin directories (docs/plugin-api.md).
+    cfg.controller.plugin = paths::resolve_plugin(cfg.controller.plugin);
     const bool development = cfg.loop.development_run || o.development_run;
 
     // Buses: config names, interfaces from the config or the command line.
@@ -172,14 +192,11 @@ int main(int argc, char** argv) {
       iface[cfg.can.buses[i].name] =
           o.iface_prefix.empty() ? cfg.can.buses[i].interface : o.iface_prefix + std::to_string(i);
     }
-    for (const std::string& kv : o.ifaces) {
-      const auto eq = kv.find('=');
-      if (eq == std::string::npos || iface.count(kv.substr(0, eq)) == 0) {
-        std::fprintf(stderr, "legd: --iface %s: expected <bus>=<interface> with a bus of %s\n", kv.c_str(),
-                     o.config.c_str());
-        return 2;
+    for (const auto& [bus, name] : legd::cli::iface_pairs(o.ifaces)) {
+      if (iface.count(bus) == 0) {
+        throw legd::cli::UsageError("--iface " + bus + "=" + name + ": " + o.config + " has no bus " + bus);
       }
-      iface[kv.substr(0, eq)] = kv.substr(eq + 1);
+      iface[bus] = name;
     }
     std::vector<drivers::SocketCanBus> buses;
     buses.reserve(cfg.can.buses.size());
@@ -416,8 +433,11 @@ int main(int argc, char** argv) {
     // daemon alive past systemd's TimeoutStopSec: give it a second.
     if (!drain_log(std::chrono::seconds(1))) std::_Exit(0);
     return 0;
+  } catch (const legd::cli::UsageError& e) {
+    std::fprintf(stderr, "legd: error: %s\nRun with --help for more information.\n", e.what());
+    return legd::cli::kExitUsage;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "legd: %s\n", e.what());
-    return 1;
+    std::fprintf(stderr, "legd: error: %s\n", e.what());
+    return legd::cli::kExitFailure;
   }
 }

@@ -19,7 +19,7 @@ ticks=2700
 if grep -q UML /proc/cpuinfo 2>/dev/null; then
   echo 16777216 >/proc/sys/net/core/rmem_max
 fi
-ifaces=(vcan0=can0 vcan1=can1 vcan2=can2 vcan3=can3)
+ifaces=(--iface can0=vcan0 --iface can1=vcan1 --iface can2=vcan2 --iface can3=vcan3)
 
 run_daemon() {  # out-prefix
   "$build/daemon/app/legd" --allow-root --config "$src/config/legd.yaml" --iface-prefix vcan \
@@ -52,7 +52,7 @@ control=$(awk '/FIGURE daemon.control_ticks/ { print $3 }' "$work/run1.out")
 
 # 2. Replay the recorded replies and record the daemon again.
 chrt -f 85 "$build/tools/canlog/legd-can-replay" --match tick --idle-exit 5 \
-  --iface vcan0=can0 --iface vcan1=can1 --iface vcan2=can2 --iface vcan3=can3 \
+  "${ifaces[@]}" \
   "$work/recorded.log" >"$work/replay.out" 2>"$work/replay.err" &
 replay=$!
 sleep 1

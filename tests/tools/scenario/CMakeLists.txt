@@ -29,10 +29,10 @@ endfunction()
 
 set(files ${CMAKE_CURRENT_SOURCE_DIR}/files)
 set(scenarios ${PROJECT_SOURCE_DIR}/tools/scenario/scenarios)
-set(out --out ${CMAKE_CURRENT_BINARY_DIR})
+set(out --output-dir ${CMAKE_CURRENT_BINARY_DIR})
 
-# A misspelt key is an error with file:line:column, exit 2.
-legd_scenario_cli_test(misspelt_key EXIT 2 ARGS ${files}/misspelt_key.yaml ${out}
+# A misspelt key is an error with file:line:column: a file that does not load, exit 1.
+legd_scenario_cli_test(misspelt_key EXIT 1 ARGS ${files}/misspelt_key.yaml ${out}
   MATCH "misspelt_key.yaml:12:5: disturbances\\[0\\]: missing required key 'duration' \\(is 'duratoin' a misspelling of it\\?\\)")
 # A sweep with a known failing case: half the cases fall, the sweep says which and why.
 legd_scenario_cli_test(sweep_known_failure EXIT 1 ARGS ${files}/sweep_known_failure.yaml --jobs 2 ${out}
@@ -46,7 +46,7 @@ if(TARGET test_plugin_joint_pd)
     ARGS ${files}/other_plugin.yaml --plugin $<TARGET_FILE:test_plugin_joint_pd> ${out}
     MATCH "plugin joint_pd" "FAIL kz_ez: cannot be computed: kz_ez needs the plugin parameter torso.kp_z, which plugin 'joint_pd' does not declare"
           "FIGURE other_plugin.fall 0 bool" "FIGURE other_plugin.qp_failures 0 ticks" "FAIL other_plugin\n")
-  legd_scenario_cli_test(other_plugin_compensation EXIT 2
+  legd_scenario_cli_test(other_plugin_compensation EXIT 1
     ARGS ${files}/other_plugin_compensation.yaml --plugin $<TARGET_FILE:test_plugin_joint_pd> ${out}
     MATCH "other_plugin_compensation.yaml: compensation\\[0\\]: plugin 'joint_pd' has no parameter 'compensation.enabled'")
 endif()

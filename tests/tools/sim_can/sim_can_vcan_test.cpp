@@ -378,8 +378,8 @@ TEST(SimCanVcan, TheRecordersLogPlaysThroughCanplayer) {
   std::vector<drivers::SocketCanBus> listeners = device_sockets();
   // legd-can-record listens too, under the log's names.
   std::FILE* recorder = start_child(std::string(LEGD_CAN_RECORD_EXE) + " -o sim_can_vcan_recorded.log --count " +
-                                    std::to_string(log.size()) + " --seconds 120" +
-                                    " vcan0=can0 vcan1=can1 vcan2=can2 vcan3=can3");
+                                    std::to_string(log.size()) + " --duration 120" +
+                                    " --iface can0=vcan0 --iface can1=vcan1 --iface can2=vcan2 --iface can3=vcan3");
   ASSERT_NE(recorder, nullptr);
   std::atomic<int> status{-1};
   std::thread player([&] {
@@ -491,8 +491,8 @@ TEST(SimCanVcan, OurReplayerAnswersWithTheRecordedRepliesByteForByte) {
 TEST(SimCanVcan, LegdCanReplayCliAnswersTheRecordedTicks) {
   const std::string file = write_log_file("sim_can_vcan_replay.log", kLogTicks);
   std::FILE* child = start_child(std::string(LEGD_CAN_REPLAY_EXE) +
-                                 " --iface vcan0=can0 --iface vcan1=can1 --iface vcan2=can2"
-                                 " --iface vcan3=can3 --exit-when-done --idle-exit 20 " + file);
+                                 " --iface can0=vcan0 --iface can1=vcan1 --iface can2=vcan2"
+                                 " --iface can3=vcan3 --exit-when-done --idle-exit 20 " + file);
   ASSERT_NE(child, nullptr);
   Host host;
   const std::vector<JointCommand> commands = commands_for(sim::InitialState{});

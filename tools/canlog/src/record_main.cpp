@@ -1,10 +1,10 @@
 // legd-can-record: records the traffic of one or more SocketCAN interfaces in candump's
 // log format (readable by canplayer, log2asc and legd-can-replay).
 //
-//   legd-can-record [-o FILE] [--count N] [--seconds S] IFACE[=LOGNAME]...
+//   legd-can-record [-o FILE] [--count N] [--duration S] --iface [NAME=]IFACE...
 //
-// IFACE=LOGNAME writes LOGNAME instead of the interface's name (e.g. vcan0=can0, to log
-// under the config's bus names). Stops on SIGINT/SIGTERM, after N frames or S seconds,
+// NAME=IFACE writes NAME instead of the interface's name (e.g. can0=vcan0, to log under
+// the config's bus names; docs/cli.md). Stops on SIGINT/SIGTERM, after N frames or S seconds,
 // then prints "FIGURE canlog.record.frames N". It says "ready" on stderr once listening.
 
 #include <poll.h>
@@ -21,21 +21,10 @@
 #include <vector>
 
 #include "cli_common.hpp"
+#include "legd/common/cli.hpp"
 #include "legd/canlog/log_format.hpp"
 #include "legd/canlog/recorder.hpp"
 #include "legd/drivers/socket_can_bus.hpp"
-
-namespace {
-
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr,
-               "legd-can-record: %s\nusage: legd-can-record [-o FILE] [--count N] "
-               "[--seconds S] IFACE[=LOGNAME]...\n",
-               why.c_str());
-  std::exit(2);
-}
-
-}  // namespace
 
 using legd::canlog::cli::g_stop;
 using legd::canlog::cli::monotonic_s;
@@ -43,31 +32,41 @@ using legd::canlog::cli::stop_on_signals;
 
 int main(int argc, char** argv) {
   std::string output;
-  unsigned long long count = 0;
+  std::uint64_t count = 0;
   double seconds = 0.0;
+  std::vector<std::string> specs;
+  CLI::App app;
+  legd::cli::setup(app, "legd-can-record",
+                   "Records the frames of SocketCAN interfaces in candump's log format (readable by canplayer, "
+                   "log2asc and legd-can-replay). Says 'legd-can-record: ready' on stderr once listening; stops "
+                   "on SIGINT/SIGTERM, after --count frames or --duration seconds, then prints "
+                   "FIGURE canlog.record.frames N. docs/simulation.md, \"Record and replay\".");
+  app.add_option("-o,--output", output, "the log file to write (default stdout)")->type_name("FILE");
+  legd::cli::add_count(app, count, "stop after N frames");
+  legd::cli::add_duration(app, seconds, "stop after S seconds");
+  app.add_option("--iface", specs,
+                 "record interface IFACE under the name NAME (NAME= left out: under its own name); repeatable")
+      ->type_name("NAME=IFACE")
+      ->required()
+      ->check(CLI::Validator(
+          [](std::string& text) {
+            const auto eq = text.find('=');
+            if (text.empty() || eq == 0 || (eq != std::string::npos && eq + 1 == text.size()) ||
+                (eq != std::string::npos && text.find('=', eq + 1) != std::string::npos)) {
+              return "'" + text + "' is not NAME=IFACE or IFACE";
+            }
+            return std::string();
+          },
+          ""));
+  legd::cli::add_footer(app, "Example", "  legd-can-record -o run.log --iface can0=vcan0 --iface can1=vcan1\n");
+  if (const auto status = legd::cli::parse(app, argc, argv)) return *status;
   std::vector<std::string> interfaces;
   std::vector<std::string> log_names;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view arg = argv[i];
-    if (arg == "-h" || arg == "--help") usage("help");
-    if (arg == "-o" || arg == "--count" || arg == "--seconds") {
-      if (i + 1 >= argc) usage(std::string(arg) + " lacks its value");
-      const char* value = argv[++i];
-      char* end = nullptr;
-      if (arg == "-o") output = value;
-      else if (arg == "--count") count = std::strtoull(value, &end, 10);
-      else seconds = std::strtod(value, &end);
-      if (end != nullptr && (end == value || *end != '\0')) usage("not a number: " + std::string(value));
-      continue;
-    }
-    if (!arg.empty() && arg.front() == '-') usage("unknown option " + std::string(arg));
-    const std::string spec(arg);
+  for (const std::string& spec : specs) {
     const auto eq = spec.find('=');
-    interfaces.push_back(spec.substr(0, eq));
-    log_names.push_back(eq == std::string::npos ? spec : spec.substr(eq + 1));
-    if (interfaces.back().empty() || log_names.back().empty()) usage("bad interface " + spec);
+    interfaces.push_back(eq == std::string::npos ? spec : spec.substr(eq + 1));
+    log_names.push_back(eq == std::string::npos ? spec : spec.substr(0, eq));
   }
-  if (interfaces.empty()) usage("no interface");
 
   try {
     std::FILE* out = stdout;
@@ -124,7 +123,7 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "legd-can-record: %s\n", e.what());
-    return 1;
+    std::fprintf(stderr, "legd-can-record: error: %s\n", e.what());
+    return legd::cli::kExitFailure;
   }
 }

@@ -1,12 +1,12 @@
 // legd-can-replay: plays the devices' side of a candump log (legd/canlog/replayer.hpp):
 // answers each SYNC a host sends with that tick's recorded replies.
 //
-//   legd-can-replay [--iface WRITE_IF=LOG_IF]... [--match order|tick] [--exit-when-done]
+//   legd-can-replay [--iface NAME=IFACE]... [--match order|tick] [--exit-when-done]
 //                   [--idle-exit S] LOG
 //
-// --iface maps a log's interface to the one to answer on, as canplayer does (vcan0=can0);
-// an interface not mapped is used under its own name. Stops on SIGINT/SIGTERM, when every
-// recorded tick has been played (--exit-when-done), or after S seconds without a frame,
+// --iface can0=vcan0 answers what the log has on can0 on vcan0 (legd's order, docs/cli.md;
+// canplayer's assignments are the other way round); a name not mapped is used as is.
+// Stops on SIGINT/SIGTERM, when every recorded tick has been played (--exit-when-done), or after S seconds without a frame,
 // then prints FIGURE lines and exits 0 if the replay was clean (every SYNC matched a
 // recorded tick, every recorded tick played), 1 otherwise.
 
@@ -24,59 +24,54 @@
 #include <vector>
 
 #include "cli_common.hpp"
+#include "legd/common/cli.hpp"
 #include "legd/canlog/log_format.hpp"
 #include "legd/canlog/replayer.hpp"
 #include "legd/drivers/socket_can_bus.hpp"
-
-namespace {
-
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr,
-               "legd-can-replay: %s\nusage: legd-can-replay [--iface WRITE_IF=LOG_IF]... "
-               "[--match order|tick] [--exit-when-done] [--idle-exit S] LOG\n",
-               why.c_str());
-  std::exit(2);
-}
-
-}  // namespace
 
 using legd::canlog::cli::g_stop;
 using legd::canlog::cli::monotonic_s;
 using legd::canlog::cli::stop_on_signals;
 
 int main(int argc, char** argv) {
-  std::map<std::string, std::string> write_if;  // log interface -> live interface
-  legd::canlog::MatchBy match = legd::canlog::MatchBy::kOrder;
+  std::vector<std::string> ifaces;
+  std::string match_name = "order";
   bool exit_when_done = false;
   double idle_exit = 0.0;
   std::string log;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view arg = argv[i];
-    if (arg == "-h" || arg == "--help") usage("help");
-    if (arg == "--exit-when-done") { exit_when_done = true; continue; }
-    if (arg == "--iface" || arg == "--match" || arg == "--idle-exit") {
-      if (i + 1 >= argc) usage(std::string(arg) + " lacks its value");
-      const std::string value = argv[++i];
-      if (arg == "--iface") {
-        const auto eq = value.find('=');
-        if (eq == std::string::npos || eq == 0 || eq + 1 == value.size()) usage("--iface takes WRITE_IF=LOG_IF");
-        write_if[value.substr(eq + 1)] = value.substr(0, eq);
-      } else if (arg == "--match") {
-        if (value == "order") match = legd::canlog::MatchBy::kOrder;
-        else if (value == "tick") match = legd::canlog::MatchBy::kTick;
-        else usage("--match takes order or tick");
-      } else {
-        char* end = nullptr;
-        idle_exit = std::strtod(value.c_str(), &end);
-        if (end == value.c_str() || *end != '\0') usage("not a number: " + value);
-      }
-      continue;
-    }
-    if (!arg.empty() && arg.front() == '-') usage("unknown option " + std::string(arg));
-    if (!log.empty()) usage("more than one log");
-    log = std::string(arg);
+  CLI::App app;
+  legd::cli::setup(app, "legd-can-replay",
+                   "Plays the devices' side of a candump log: answers each SYNC a host sends with that tick's "
+                   "recorded replies, byte for byte. Says 'legd-can-replay: ready' on stderr; stops on "
+                   "SIGINT/SIGTERM, when every recorded tick was played (--exit-when-done) or after --idle-exit "
+                   "seconds without a frame; prints FIGURE lines. docs/simulation.md, \"Record and replay\".",
+                   "  0  the replay was clean (every SYNC matched a recorded tick, every tick played)\n"
+                   "  1  it was not (the mismatch on stderr), or the log or a socket failed\n"
+                   "  2  usage error\n");
+  legd::cli::add_iface(app, ifaces,
+                       "answer the log's interface NAME on SocketCAN interface IFACE, e.g. can0=vcan0 (repeatable; "
+                       "a name not given is used as the interface)");
+  app.add_option("--match", match_name, "which recorded tick answers a SYNC: the n-th (order, default) or the "
+                                        "one with the same tick number (tick)")
+      ->type_name("order|tick")
+      ->check(CLI::IsMember({"order", "tick"}).description(""));
+  app.add_flag("--exit-when-done", exit_when_done, "stop once every recorded tick was played");
+  app.add_option("--idle-exit", idle_exit, "stop after S seconds without a frame")
+      ->type_name("S")
+      ->check(legd::cli::positive());
+  app.add_option("LOG", log, "the candump log (candump -l / -L, legd-can-record)")
+      ->required()
+      ->check(legd::cli::existing_file());
+  if (const auto status = legd::cli::parse(app, argc, argv)) return *status;
+  const legd::canlog::MatchBy match =
+      match_name == "tick" ? legd::canlog::MatchBy::kTick : legd::canlog::MatchBy::kOrder;
+  std::map<std::string, std::string> write_if;  // log interface -> live interface
+  try {
+    for (const auto& [name, iface] : legd::cli::iface_pairs(ifaces)) write_if[name] = iface;
+  } catch (const legd::cli::UsageError& e) {
+    std::fprintf(stderr, "legd-can-replay: error: %s\nRun with --help for more information.\n", e.what());
+    return legd::cli::kExitUsage;
   }
-  if (log.empty()) usage("no log");
 
   try {
     legd::canlog::ReplayScript script = legd::canlog::make_script(legd::canlog::read_log_file(log));
@@ -131,7 +126,7 @@ int main(int argc, char** argv) {
     }
     return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "legd-can-replay: %s\n", e.what());
-    return 1;
+    std::fprintf(stderr, "legd-can-replay: error: %s\n", e.what());
+    return legd::cli::kExitFailure;
   }
 }

@@ -4,7 +4,7 @@
 # Reported per case: z tracking error and QP cost over time (one PNG, friction_sweep.png,
 # one panel each, one line per mu: the shape of Fig. 9), their RMS / max / mean. Pass per
 # case: no fall (the goal: down to 0.08). Estimated state, model error on.
-#   legd-scenario tools/scenario/scenarios/friction_sweep.yaml --jobs 2 --out /tmp/fig9
+#   legd-scenario tools/scenario/scenarios/friction_sweep.yaml --jobs 2 --output-dir /tmp/fig9
 name: friction_sweep
 duration: 21.0
 short_duration: 9.4

@@ -5,7 +5,7 @@
 # (96 cases). Estimated state, model error on. Pass = no fall; the sweep passes at 95 %
 # survived (issue 11's bar; goal 100 %). Every falling case is listed with why.
 # --short: 4 start times a quarter cycle apart x the six pushes (24 cases).
-#   legd-scenario tools/scenario/scenarios/push_walk.yaml --jobs 2 --out /tmp/push
+#   legd-scenario tools/scenario/scenarios/push_walk.yaml --jobs 2 --output-dir /tmp/push
 name: push_walk
 duration: 14.0        # the latest push ends at 6.95 + 2.625 + 1 s = 10.6 s; 3.4 s to recover
 short_duration: 14.0

@@ -9,7 +9,7 @@
 # first cycle and a half). A tumble is not travel: distance counts only while not fallen.
 # The sweep passes at 100 % (issue 11). Full: 125 cases; --short: 3 x 3 x 3, 30 s each (12 s
 # left too short a window for the speed and heading metrics: 81 % with no fall).
-#   legd-scenario tools/scenario/scenarios/walk_grid.yaml --jobs 2 --out /tmp/grid
+#   legd-scenario tools/scenario/scenarios/walk_grid.yaml --jobs 2 --output-dir /tmp/grid
 name: walk_grid
 duration: 60.0
 short_duration: 30.0

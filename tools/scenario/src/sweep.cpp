@@ -421,7 +421,7 @@ int run_sweep(const Sweep& sw, const SweepOptions& opt) {
               : pass ? "PASS"
                      : "FAIL",
               tag.c_str(), rate, sw.spec.min_pass_rate);
-  return errors ? 2 : pass ? 0 : 1;
+  return pass ? 0 : 1;  // docs/cli.md: a case in error is a failure (1), as a low pass rate
 }
 
 }  // namespace legd::scenario

@@ -1,11 +1,11 @@
 // legd-sim-demo: stands the simulated robot with a joint-impedance hold at the nominal
 // stance and prints what it measured as FIGURE lines.
 //
-//   legd-sim-demo [--config config/legd.yaml] [--seconds 10] [--kp 200] [--kd 4]
-//                 [--feedforward 1] [--timestep 0.0005] [--seed 1] [--mjcf OUT.xml]
+//   legd-sim-demo [--config FILE] [--duration S] [--kp NM/RAD] [--kd NMS/RAD]
+//                 [--no-feedforward] [--timestep S] [--seed N] [--mjcf FILE]
 //
-// --feedforward 1 adds the static joint torques of the nominal stance (weight shared by
-// the four feet) to the hold, so the springs do not sag; 0 holds on stiffness alone.
+// By default the hold adds the static joint torques of the nominal stance (weight shared
+// by the four feet), so the springs do not sag; --no-feedforward holds on stiffness alone.
 
 #include <algorithm>
 #include <array>
@@ -18,64 +18,60 @@
 #include <stdexcept>
 #include <numbers>
 #include <string>
+#include <optional>
 #include <string_view>
 
 #include <time.h>
 
+#include "legd/common/cli.hpp"
+#include "legd/common/paths.hpp"
 #include "legd/config/config.hpp"
 #include "legd/sim/sim_robot.hpp"
 
-#ifndef LEGD_SIM_DEFAULT_CONFIG
-#define LEGD_SIM_DEFAULT_CONFIG "config/legd.yaml"
-#endif
 
 namespace {
 
 struct Options {
-  std::string config = LEGD_SIM_DEFAULT_CONFIG;
+  std::string config = legd::paths::default_config().string();
   double seconds = 10.0;
   double kp = 200.0;
   double kd = 4.0;
   bool feedforward = true;
   double timestep = 0.0005;
-  unsigned long long seed = 1;
+  std::uint64_t seed = 1;
   std::string mjcf;  // write the generated MJCF here when set
 };
 
-[[noreturn]] void usage(const char* why) {
-  std::fprintf(stderr,
-               "legd-sim-demo: %s\nusage: legd-sim-demo [--config FILE] [--seconds S] "
-               "[--kp NM_PER_RAD] [--kd NMS_PER_RAD] [--feedforward 1|0] [--timestep S] "
-               "[--seed N] [--mjcf OUT.xml]\n",
-               why);
-  std::exit(2);
-}
-
-double number(const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v)) usage("not a number");
-  return v;
-}
-
-Options parse(int argc, char** argv) {
+/// The command line (docs/cli.md); nullopt with `status` when the program exits now.
+std::optional<Options> parse(int argc, char** argv, int& status) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view arg = argv[i];
-    if (arg == "-h" || arg == "--help") usage("help");
-    if (i + 1 >= argc) usage("an option lacks its value");
-    const char* value = argv[++i];
-    if (arg == "--config") o.config = value;
-    else if (arg == "--seconds") o.seconds = number(value);
-    else if (arg == "--kp") o.kp = number(value);
-    else if (arg == "--kd") o.kd = number(value);
-    else if (arg == "--timestep") o.timestep = number(value);
-    else if (arg == "--feedforward") o.feedforward = number(value) != 0.0;
-    else if (arg == "--mjcf") o.mjcf = value;
-    else if (arg == "--seed") o.seed = static_cast<unsigned long long>(number(value));
-    else usage("unknown option");
+  CLI::App app;
+  legd::cli::setup(app, "legd-sim-demo",
+                   "Stands the simulated robot with a joint-impedance hold at the nominal stance and prints "
+                   "what it measured (real-time factor, step time, base height error) as FIGURE lines. "
+                   "docs/simulation.md.");
+  legd::cli::add_config(app, o.config);
+  legd::cli::add_duration(app, o.seconds, "simulated seconds (default 10)");
+  app.add_option("--kp", o.kp, "joint stiffness (default 200)")
+      ->type_name("NM/RAD")
+      ->check(legd::cli::real(0, 1e4));
+  app.add_option("--kd", o.kd, "joint damping (default 4)")
+      ->type_name("NMS/RAD")
+      ->check(legd::cli::real(0, 1e3));
+  bool no_feedforward = false;
+  app.add_flag("--no-feedforward", no_feedforward, "hold on stiffness alone (no static stance torques)");
+  app.add_option("--timestep", o.timestep, "physics step (default 0.0005)")
+      ->type_name("S")
+      ->check(legd::cli::positive(0.01));
+  app.add_option("--seed", o.seed, "noise seed (default 1)")
+      ->type_name("N")
+      ->check(legd::cli::whole(0, UINT64_MAX));
+  app.add_option("--mjcf", o.mjcf, "write the generated MJCF model here")->type_name("FILE");
+  if (const auto done = legd::cli::parse(app, argc, argv)) {
+    status = *done;
+    return std::nullopt;
   }
-  if (!(o.seconds > 0.0)) usage("--seconds must be > 0");
+  o.feedforward = !no_feedforward;
   return o;
 }
 
@@ -88,7 +84,10 @@ double cpu_seconds() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Options opt = parse(argc, argv);
+  int status = 0;
+  const auto parsed = parse(argc, argv, status);
+  if (!parsed) return status;
+  const Options& opt = *parsed;
   try {
     legd::sim::SimConfig config = legd::sim::sim_config_from(legd::config::load_config(opt.config));
     config.model.timestep = opt.timestep;
@@ -158,7 +157,7 @@ int main(int argc, char** argv) {
     std::printf("FIGURE sim.stand.simulated_time %.2f s\n", simulated);
     return 0;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "legd-sim-demo: %s\n", e.what());
+    std::fprintf(stderr, "legd-sim-demo: error: %s\n", e.what());
     return 1;
   }
 }

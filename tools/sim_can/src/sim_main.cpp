@@ -2,9 +2,10 @@
 // a host's SYNCs as the real drives and IMU would. docs/simulation.md, "Simulated robot on
 // the bus".
 //
-//   legd-sim [--config config/legd.yaml] [--iface can0=vcan0]... [--iface-prefix vcan]
-//            [--seed N] [--start lying|standing] [--free-run] [--ticks N]
-//            [--silent JOINT@TICK]...
+//   legd-sim [--config FILE] [--iface-prefix PREFIX | --iface BUS=IFACE ...] [--seed N]
+//            [--start lying|standing] [--free-run] [--ticks N] [--silent JOINT@TICK]...
+//
+// (docs/cli.md: the options, help, version and exit statuses all programs share.)
 //
 // --silent J@T: drive J (joint index, joint order) answers no SYNC of tick T or later
 // (its commands are still received): a drive gone silent, for the daemon's fault tests.
@@ -21,21 +22,20 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
-#include <map>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
 #include <vector>
 
+#include "legd/common/cli.hpp"
+#include "legd/common/paths.hpp"
 #include "legd/config/config.hpp"
 #include "legd/drivers/protocol/messages.hpp"
 #include "legd/drivers/socket_can_bus.hpp"
 #include "legd/sim/sim_robot.hpp"
 #include "legd/sim_can/sim_can_robot.hpp"
 
-#ifndef LEGD_SIM_DEFAULT_CONFIG
-#define LEGD_SIM_DEFAULT_CONFIG "config/legd.yaml"
-#endif
 
 namespace {
 
@@ -43,58 +43,59 @@ std::atomic<bool> g_stop{false};
 extern "C" void on_signal(int) { g_stop.store(true); }
 
 struct Options {
-  std::string config = LEGD_SIM_DEFAULT_CONFIG;
-  std::map<std::string, std::string> iface;  // bus name -> interface
-  std::string prefix;                        // bus index i -> prefix + i
-  unsigned long long seed = 1;
+  std::string config = legd::paths::default_config().string();
+  std::vector<std::string> ifaces;  // BUS=IFACE
+  std::string prefix;               // bus index i -> prefix + i
+  std::uint64_t seed = 1;
   bool lying = false;
   bool free_run = false;
-  unsigned long long ticks = 0;  // 0: until a signal
+  std::uint64_t ticks = 0;  // 0: until a signal
+  std::vector<std::string> silent_specs;                                // JOINT@TICK
   std::vector<std::pair<unsigned long long, unsigned long long>> silent;  // joint, from tick
 };
 
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr,
-               "legd-sim: %s\nusage: legd-sim [--config FILE] [--iface BUS=IFACE]... "
-               "[--iface-prefix PREFIX] [--seed N] [--start lying|standing] [--free-run] "
-               "[--ticks N] [--silent JOINT@TICK]...\n",
-               why.c_str());
-  std::exit(2);
-}
-
-unsigned long long whole(const char* text) {
-  char* end = nullptr;
-  const unsigned long long v = std::strtoull(text, &end, 10);
-  if (end == text || *end != '\0') usage(std::string("not a whole number: ") + text);
-  return v;
-}
-
-Options parse(int argc, char** argv) {
+/// Parses the command line (docs/cli.md); nullopt with `status` set when the program
+/// should exit now (help, version, usage error).
+std::optional<Options> parse(int argc, char** argv, int& status) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string_view arg = argv[i];
-    if (arg == "-h" || arg == "--help") usage("help");
-    if (arg == "--free-run") { o.free_run = true; continue; }
-    if (i + 1 >= argc) usage("option " + std::string(arg) + " lacks its value");
-    const std::string value = argv[++i];
-    if (arg == "--config") o.config = value;
-    else if (arg == "--iface") {
-      const auto eq = value.find('=');
-      if (eq == std::string::npos || eq == 0 || eq + 1 == value.size()) usage("--iface takes BUS=IFACE");
-      o.iface[value.substr(0, eq)] = value.substr(eq + 1);
-    } else if (arg == "--iface-prefix") o.prefix = value;
-    else if (arg == "--seed") o.seed = whole(value.c_str());
-    else if (arg == "--ticks") o.ticks = whole(value.c_str());
-    else if (arg == "--silent") {
-      const auto at = value.find('@');
-      if (at == std::string::npos) usage("--silent takes JOINT@TICK, e.g. 5@2000");
-      o.silent.emplace_back(whole(value.substr(0, at).c_str()), whole(value.substr(at + 1).c_str()));
+  CLI::App app;
+  legd::cli::setup(app, "legd-sim",
+                   "The simulated robot (MuJoCo, series-elastic drives, IMU) on SocketCAN interfaces, "
+                   "answering a host's SYNCs as the drives and the IMU would, in lock step with the host's "
+                   "ticks. Says 'legd-sim: ready' on stderr once listening; prints FIGURE lines at the end. "
+                   "docs/simulation.md.",
+                   "  0  stopped (SIGINT/SIGTERM or --ticks)\n"
+                   "  1  the config or a socket failed\n"
+                   "  2  usage error\n");
+  legd::cli::add_config(app, o.config);
+  legd::cli::add_iface_prefix(app, o.prefix);
+  legd::cli::add_iface(app, o.ifaces);
+  app.add_option("--seed", o.seed, "noise seed (default 1)")
+      ->type_name("N")
+      ->check(legd::cli::whole(0, UINT64_MAX));
+  std::string start = "standing";
+  app.add_option("--start", start, "start posture (default standing, drives off: it falls)")
+      ->type_name("lying|standing")
+      ->check(CLI::IsMember({"lying", "standing"}).description(""));
+  app.add_flag("--free-run", o.free_run, "step the physics on its own clock at loop.rate_hz, not on SYNCs");
+  legd::cli::add_ticks(app, o.ticks, "stop after N physics ticks");
+  app.add_option("--silent", o.silent_specs,
+                 "drive JOINT (joint order index) answers no SYNC from tick TICK on (repeatable)")
+      ->type_name("JOINT@TICK")
+      ->check(legd::cli::mapping('@', "JOINT@TICK"));
+  if (const auto done = legd::cli::parse(app, argc, argv)) {
+    status = *done;
+    return std::nullopt;
+  }
+  o.lying = start == "lying";
+  for (const std::string& spec : o.silent_specs) {
+    const auto at = spec.find('@');
+    try {
+      o.silent.emplace_back(legd::cli::parse_whole(spec.substr(0, at), 0, 1023),
+                            legd::cli::parse_whole(spec.substr(at + 1), 0, UINT32_MAX));
+    } catch (const std::invalid_argument& e) {
+      throw legd::cli::UsageError("--silent " + spec + ": " + e.what());
     }
-    else if (arg == "--start") {
-      if (value == "lying") o.lying = true;
-      else if (value == "standing") o.lying = false;
-      else usage("--start takes lying or standing");
-    } else usage("unknown option " + std::string(arg));
   }
   return o;
 }
@@ -105,10 +106,13 @@ void figure(const char* name, unsigned long long value) {
 
 int run(const Options& o) {
   const legd::config::Config config = legd::config::load_config(o.config);
-  for (const auto& [name, iface] : o.iface) {
+  const auto ifaces = legd::cli::iface_pairs(o.ifaces);
+  for (const auto& [name, iface] : ifaces) {
     bool known = false;
     for (const auto& bus : config.can.buses) known = known || bus.name == name;
-    if (!known) usage("--iface names a bus the config does not have: " + name);
+    if (!known) {
+      throw legd::cli::UsageError("--iface " + name + "=" + iface + ": " + o.config + " has no bus " + name);
+    }
   }
   legd::sim::SimConfig sim_config = legd::sim::sim_config_from(config);
   sim_config.seed = o.seed;
@@ -126,7 +130,9 @@ int run(const Options& o) {
     const auto& bus = config.can.buses[b];
     std::string iface = bus.interface;
     if (!o.prefix.empty()) iface = o.prefix + std::to_string(b);
-    if (auto it = o.iface.find(bus.name); it != o.iface.end()) iface = it->second;
+    for (const auto& [name, given] : ifaces) {
+      if (name == bus.name) iface = given;
+    }
     sockets[b].open(iface, socket_options);
     buses.push_back(&sockets[b]);
     fds.push_back({sockets[b].native_handle(), POLLIN, 0});
@@ -137,7 +143,9 @@ int run(const Options& o) {
   legd::sim_can::SimCanRobot sim(config, robot, buses, sim_options);
   sim.set_lock_step(!o.free_run);
   for (const auto& [joint, from] : o.silent) {
-    if (joint >= config.num_joints()) usage("--silent: joint " + std::to_string(joint) + " does not exist");
+    if (joint >= config.num_joints()) {
+      throw legd::cli::UsageError("--silent: joint " + std::to_string(joint) + " does not exist");
+    }
     legd::sim_can::NodeFaults faults;
     faults.silent_from_tick = static_cast<std::uint32_t>(from);
     sim.set_drive_faults(joint, faults);
@@ -146,7 +154,7 @@ int run(const Options& o) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::fprintf(stderr, "legd-sim: ready (%s, start %s, seed %llu):%s\n",
-               o.free_run ? "free running" : "lock step", o.lying ? "lying" : "standing", o.seed,
+               o.free_run ? "free running" : "lock step", o.lying ? "lying" : "standing", static_cast<unsigned long long>(o.seed),
                names.c_str());
   std::fflush(stderr);
 
@@ -208,11 +216,9 @@ int run(const Options& o) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const Options options = parse(argc, argv);
-  try {
-    return run(options);
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "legd-sim: %s\n", e.what());
-    return 1;
-  }
+  return legd::cli::run("legd-sim", [&] {
+    int status = 0;
+    const auto options = parse(argc, argv, status);
+    return options ? run(*options) : status;
+  });
 }
