@@ -130,9 +130,9 @@ grep '^FIGURE' "$out/sim.out"
 [ "$legd_rc" -eq 0 ] || { log "legd exited with $legd_rc:"; tail -n 30 "$out/legd.err" >&2; status=1; }
 if grep -q 'fault:' "$out/ctl.out"; then log "the daemon reported a fault:"; grep 'fault:' "$out/ctl.out" >&2; status=1; fi
 if [ -x "$plot" ] && [ -s "$out/legd.lcmlog" ]; then
-  "$plot" -o "$out/mission" "$out/legd.lcmlog" >"$out/plot.out" 2>&1 || log "legd-plot failed (see $out/plot.out)"
+  "$plot" --output-dir "$out" "$out/legd.lcmlog" >"$out/plot.out" 2>&1 || log "legd-plot failed (see $out/plot.out)"
   grep '^FIGURE' "$out/plot.out"
 fi
 echo "FIGURE mission.ok $((1 - status)) bool"
-log "outputs in $out (legd.lcmlog, legd.err, sim.out, ctl.out, mission.*.csv, mission.png)"
+log "outputs in $out (legd.lcmlog, legd.err, sim.out, ctl.out, legd.*.csv, legd.png)"
 exit "$status"

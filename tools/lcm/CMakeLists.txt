@@ -6,9 +6,9 @@
 # They reach the daemon through LCM only (docs/architecture.md). Usage: README.md here.
 if(TARGET legd_lcmtypes)
   legd_add_library(lcm_tools STATIC
-    SOURCES src/args.cpp src/cli.cpp src/names.cpp src/summary.cpp src/fields.cpp
+    SOURCES src/cli.cpp src/names.cpp src/summary.cpp src/fields.cpp
             src/messages.cpp src/session.cpp
-    DEPS legd::lcmtypes)
+    DEPS legd::lcmtypes legd::cli)
 
   legd_add_executable(legd-spy SOURCES src/spy_main.cpp DEPS legd::lcm_tools)
   legd_add_executable(legd-tune SOURCES src/tune_main.cpp DEPS legd::lcm_tools)

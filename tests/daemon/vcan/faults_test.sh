@@ -30,7 +30,7 @@ sleep 0.5
 sleep 0.5
 kill -INT "$logger"; wait "$logger" 2>/dev/null
 kill -INT "$sim"; wait "$sim"
-"$build/tools/lcm/legd-plot" --no-png -o "$work/silent" "$work/silent.lcmlog" >/dev/null || fail "legd-plot"
+"$build/tools/lcm/legd-plot" --no-png --output-dir "$work" "$work/silent.lcmlog" >/dev/null || fail "legd-plot"
 # First DAMPING tick after CONTROL, from robot_state_t (column 4 daemon_mode, 3 tick).
 damp_tick=$(awk -F, 'NR > 1 { if ($4 == 3) c = 1; else if (c && $4 == 1) { print $3; exit } }' "$work/silent.state.csv")
 [ -n "$damp_tick" ] || fail "never went from CONTROL to DAMPING"
@@ -66,7 +66,7 @@ kill -TERM "$legd"; wait "$legd"
 sleep 0.5
 kill -INT "$logger"; wait "$logger" 2>/dev/null
 kill -INT "$sim"; wait "$sim"
-"$build/tools/lcm/legd-plot" --no-png -o "$work/nan" "$work/nan.lcmlog" >/dev/null || fail "legd-plot"
+"$build/tools/lcm/legd-plot" --no-png --output-dir "$work" "$work/nan.lcmlog" >/dev/null || fail "legd-plot"
 grep -q 'output validation failed (joint 4, detail 772)' "$work/legd2.err" ||
   fail "no 'output validation failed (joint 4, detail 772)' event (not finite, joint 4)"
 ! grep -qi 'nan' "$work/nan.command.csv" || fail "a NaN reached the commands"

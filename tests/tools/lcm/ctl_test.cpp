@@ -157,14 +157,15 @@ TEST_F(LegdCtl, BadInputIsAUsageErrorAndSendsNothing) {
       LEGD_CTL_EXE,
       {
           {{"fly"}, "unknown command 'fly'"},
-          {{}, "no command"},
-          {{"walk", "--vx", "fast", "--duration", "1"}, "--vx: not a number: 'fast'"},
-          {{"walk", "--vx", "0.2"}, "walk needs --duration S"},
-          {{"walk", "--duration", "0"}, "--duration: seconds must be > 0"},
-          {{"stand", "--vx", "0.2"}, "--vx is for walk only"},
+          {{}, "no command given"},
+          {{"walk", "--vx", "fast", "--duration", "1"}, "--vx: 'fast' is not a number"},
+          {{"walk", "--vx", "nan", "--duration", "1"}, "--vx: 'nan' is not a finite number"},
+          {{"walk", "--vx", "0.2"}, "--duration is required"},
+          {{"walk", "--duration", "0"}, "--duration: '0' must be > 0"},
+          {{"stand", "--vx", "0.2"}, "not expected: 0.2 --vx"},
           {{"--wait-mode", "flying", "stand"}, "--wait-mode: unknown daemon mode 'flying'"},
-          {{"--timeout", "2", "stand"}, "--timeout is for --wait-mode"},
-          {{"stand", "now"}, "unexpected argument 'now'"},
+          {{"--timeout", "2", "stand"}, "--timeout requires --wait-mode"},
+          {{"stand", "now"}, "not expected: now"},
       });
   EXPECT_TRUE(daemon_->modes().empty());
 }

@@ -1,9 +1,8 @@
-// legd::lcm_tools without the network: argument parsing, enumeration names, decoding
+// legd::lcm_tools without the network: enumeration names, decoding
 // any legd message safely (malformed bytes included) and the summaries and dumps.
 
 #include "encode.hpp"
 
-#include <legd/lcm_tools/args.hpp>
 #include <legd/lcm_tools/messages.hpp>
 #include <legd/lcm_tools/names.hpp>
 #include <legd/lcm_tools/summary.hpp>
@@ -23,7 +22,6 @@ using namespace legd::lcm_tools;
 using legd::lcm_tools::testing::encode;
 using legd::lcm_tools::testing::kEventSourceLengthOffset;
 using ::testing::HasSubstr;
-using ::testing::ThrowsMessage;
 
 legd_msgs::event_t sample_event() {
   legd_msgs::event_t e{};
@@ -34,88 +32,6 @@ legd_msgs::event_t sample_event() {
   e.source = "drivers/can0/LF_KFE";
   e.text = "over temperature";
   return e;
-}
-
-std::vector<const char*> argv_of(const std::vector<const char*>& args) {
-  std::vector<const char*> argv = {"tool"};
-  argv.insert(argv.end(), args.begin(), args.end());
-  return argv;
-}
-
-TEST(LcmToolsArgs, NumbersAreWholeAndFinite) {
-  EXPECT_DOUBLE_EQ(parse_double("-0.25", "x"), -0.25);
-  EXPECT_DOUBLE_EQ(parse_double("1e3", "x"), 1000.0);
-  EXPECT_THAT([] { (void)parse_double("abc", "--vx"); },
-              ThrowsMessage<UsageError>(HasSubstr("--vx: not a number: 'abc'")));
-  EXPECT_THROW((void)parse_double("1.5x", "x"), UsageError);
-  EXPECT_THROW((void)parse_double("", "x"), UsageError);
-  EXPECT_THROW((void)parse_double("nan", "x"), UsageError);
-  EXPECT_THROW((void)parse_double("inf", "x"), UsageError);
-  EXPECT_THROW((void)parse_double("1e999", "x"), UsageError);
-  EXPECT_THROW((void)parse_seconds("0", "--timeout"), UsageError);
-  EXPECT_THROW((void)parse_seconds("-1", "--timeout"), UsageError);
-  EXPECT_EQ(parse_count("12", "--count"), 12);
-  EXPECT_THROW((void)parse_count("0", "--count"), UsageError);
-  EXPECT_THROW((void)parse_count("2.5", "--count"), UsageError);
-}
-
-TEST(LcmToolsArgs, OptionsAnywhereNegativeNumbersArePositional) {
-  double vx = 0.0;
-  double duration = 0.0;
-  bool once = false;
-  std::string url;
-  ArgParser args;
-  args.number("--vx", &vx, "M/S", "");
-  args.seconds("--duration", &duration, "");
-  args.flag("--once", &once, "");
-  args.text("--url", &url, "URL", "");
-  const auto argv = argv_of({"set", "--vx", "-0.5", "name", "-1.5", "--duration=2", "--once",
-                             "--url", "udpm://x", "--", "--not-an-option"});
-  const auto positional = args.parse(static_cast<int>(argv.size()), argv.data());
-  EXPECT_EQ(positional, (std::vector<std::string>{"set", "name", "-1.5", "--not-an-option"}));
-  EXPECT_DOUBLE_EQ(vx, -0.5);
-  EXPECT_DOUBLE_EQ(duration, 2.0);
-  EXPECT_TRUE(once);
-  EXPECT_EQ(url, "udpm://x");
-  EXPECT_TRUE(args.given("--vx"));
-}
-
-TEST(LcmToolsArgs, HelpComesAfterTheLineParsedAndListsTheOptions) {
-  double vx = 0.0;
-  ArgParser args;
-  args.number("--vx", &vx, "M/S", "forward velocity");
-  const auto help = argv_of({"--vx", "1", "--help"});
-  try {
-    (void)args.parse(static_cast<int>(help.size()), help.data());
-    ADD_FAILURE() << "no HelpRequested";
-  } catch (const HelpRequested& h) {
-    EXPECT_EQ(h.options,
-              "  --vx M/S              forward velocity\n"
-              "  -h, --help            this text\n");
-  }
-  const auto bad = argv_of({"--vx", "x", "-h"});
-  EXPECT_THROW((void)args.parse(static_cast<int>(bad.size()), bad.data()), UsageError);
-}
-
-TEST(LcmToolsArgs, BadCommandLinesSayWhy) {
-  const auto parse = [](std::vector<const char*> args) {
-    double vx = 0.0;
-    bool once = false;
-    ArgParser parser;
-    parser.number("--vx", &vx, "M/S", "");
-    parser.flag("--once", &once, "");
-    const auto argv = argv_of(args);
-    (void)parser.parse(static_cast<int>(argv.size()), argv.data());
-  };
-  EXPECT_THAT([&] { parse({"--fast"}); },
-              ThrowsMessage<UsageError>(HasSubstr("unknown option '--fast'")));
-  EXPECT_THAT([&] { parse({"--vx"}); }, ThrowsMessage<UsageError>(HasSubstr("--vx needs a value")));
-  EXPECT_THAT(
-      [&] {
-        parse({"--vx", "fast"});
-      },
-      ThrowsMessage<UsageError>(HasSubstr("not a number")));
-  EXPECT_THAT([&] { parse({"--once=1"}); }, ThrowsMessage<UsageError>(HasSubstr("takes no value")));
 }
 
 TEST(LcmToolsNames, ModesBothWays) {

@@ -146,7 +146,7 @@ TEST_F(LegdPlot, FiguresAndCsvOfALog) {
   EXPECT_THAT(r.out, HasSubstr("FIGURE log.timing.messages 2 count\n"));
   EXPECT_THAT(r.out, HasSubstr("FIGURE log.decode_failures 1 count\n"));
 
-  // Default prefix: the log's path without .lcm.
+  // By default the files go next to the log, named after it (run.lcm: run.*).
   const auto state = lines_of(dir_ / "run.state.csv");
   ASSERT_EQ(state.size(), 1U + kTicks);
   EXPECT_THAT(state[0], StartsWith("t_s,utime_us,tick,daemon_mode,base_valid,base_x,base_y,base_z,"
@@ -191,11 +191,11 @@ TEST_F(LegdPlot, PngWhereGnuplotIsOnPath) {
     GTEST_SKIP() << "gnuplot is not on PATH (Debian gnuplot-nox)";
   }
   ASSERT_NO_FATAL_FAILURE(write_log());
-  const auto prefix = dir_ / "out";
-  const auto r =
-      run_tool(LEGD_PLOT_EXE, {"-o", prefix.string(), log_.string()}, std::chrono::seconds(60));
+  const auto out_dir = dir_ / "out";
+  const auto r = run_tool(LEGD_PLOT_EXE, {"--output-dir", out_dir.string(), log_.string()},
+                          std::chrono::seconds(60));
   ASSERT_EQ(r.status, 0) << r.out << r.err;
-  const fs::path png = dir_ / "out.png";
+  const fs::path png = out_dir / "run.png";
   ASSERT_TRUE(fs::exists(png)) << r.out << r.err;
   std::ifstream in(png, std::ios::binary);
   char magic[8] = {};
@@ -207,14 +207,14 @@ TEST_F(LegdPlot, PngWhereGnuplotIsOnPath) {
 
 TEST_F(LegdPlot, BadInput) {
   const auto missing = run_tool(LEGD_PLOT_EXE, {(dir_ / "nope.lcm").string()});
-  EXPECT_EQ(missing.status, 2);
-  EXPECT_THAT(missing.err, HasSubstr("no such log file"));
+  EXPECT_EQ(missing.status, 2);  // a file named on the command line that does not exist
+  EXPECT_THAT(missing.err, HasSubstr("no such file"));
   const auto none = run_tool(LEGD_PLOT_EXE, {});
   EXPECT_EQ(none.status, 2);
-  EXPECT_THAT(none.err, HasSubstr("give exactly one LOG file"));
+  EXPECT_THAT(none.err, HasSubstr("LOG is required"));
   { std::ofstream(dir_ / "text.lcm") << "not an LCM log\n"; }
   const auto text = run_tool(LEGD_PLOT_EXE, {"--no-png", (dir_ / "text.lcm").string()});
-  EXPECT_EQ(text.status, 2);
+  EXPECT_EQ(text.status, 1);  // the log is bad: a failure, not a usage error
   EXPECT_THAT(text.err, HasSubstr("no LCM events in"));
 }
 

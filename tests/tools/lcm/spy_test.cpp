@@ -207,15 +207,17 @@ TEST_F(LegdSpy, NothingHeardIsStatus1) {
 
 TEST_F(LegdSpy, BadInputIsAUsageError) {
   expect_usage_errors(LEGD_SPY_EXE,
-                      {{{"--count", "0"}, "--count: must be at least 1: '0'"},
-                       {{"--count", "ten"}, "--count: not a whole number: 'ten'"},
-                       {{"--once", "--count", "3"}, "--once and --count exclude each other"},
-                       {{"--duration", "-1"}, "--duration: seconds must be > 0"},
-                       {{"LEGD_STATE"}, "unexpected argument 'LEGD_STATE'"},
-                       {{"--bogus"}, "unknown option '--bogus'"}});
+                      {{{"--count", "0"}, "--count: '0' is out of range [1, "},
+                       {{"--count", "ten"}, "--count: 'ten' is not a whole number"},
+                       {{"--count", "-1"}, "--count: '-1' is not a whole number"},
+                       {{"--once", "--count", "3"}, "--once excludes --count"},
+                       {{"--duration", "-1"}, "--duration: '-1' must be > 0"},
+                       {{"--duration", "nan"}, "--duration: 'nan' is not a finite number"},
+                       {{"LEGD_STATE"}, "not expected: LEGD_STATE"},
+                       {{"--bogus"}, "not expected: --bogus"}});
   // A channel regex LCM refuses is an error, not a spy that silently hears nothing.
   const auto r = run_tool(LEGD_SPY_EXE, {"--channel", "LEGD_(", "--duration", "5"}, kBound);
-  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.status, 1);  // a failure, not a usage error
   EXPECT_THAT(r.err, HasSubstr("legd-spy: error: cannot subscribe to 'LEGD_('"));
 }
 

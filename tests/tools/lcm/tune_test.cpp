@@ -78,17 +78,17 @@ TEST_F(LegdTune, SetOutOfRangeIsRefusedAndTheValueInForceShown) {
   EXPECT_EQ(daemon_->current("controller/base_kp_z"), 1200.0);
 }
 
-TEST_F(LegdTune, NoAnswerTimesOutWithStatus2) {
+TEST_F(LegdTune, NoAnswerTimesOutWithStatus1) {
   const auto r = tune({"--timeout", "0.5", "set", "silent/never_answered", "1"});
   EXPECT_FALSE(r.timed_out);
-  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.status, 1);  // a failure, not a usage error (docs/cli.md)
   EXPECT_THAT(r.err, HasSubstr("no answer to set silent/never_answered"));
   EXPECT_THAT(r.err, HasSubstr("within 0.5 s"));
   EXPECT_EQ(daemon_->sets().size(), 1U);  // it was sent, just never answered
 
   daemon_->silent = true;
   const auto list = tune({"--timeout", "0.5", "list"});
-  EXPECT_EQ(list.status, 2);
+  EXPECT_EQ(list.status, 1);
   EXPECT_THAT(list.err, HasSubstr("no param_ack_t"));
 }
 
@@ -96,20 +96,22 @@ TEST_F(LegdTune, BadInputIsAUsageErrorAndSendsNothing) {
   expect_usage_errors(
       LEGD_TUNE_EXE,
       {
-          {{"set", "controller/base_kp_z", "abc"}, "parameter value: not a number: 'abc'"},
-          {{"set", "controller/base_kp_z", "nan"}, "parameter value: not a finite number"},
-          {{"set", "controller/base_kp_z"}, "set takes 2 argument(s), got 1"},
-          {{"get"}, "get takes 1 argument(s), got 0"},
-          {{"frobnicate"}, "unknown command 'frobnicate'"},
-          {{}, "no command"},
-          {{"--timeout", "soon", "list"}, "--timeout: not a number: 'soon'"},
-          {{"--verbose", "list"}, "unknown option '--verbose'"},
+          {{"set", "controller/base_kp_z", "abc"}, "VALUE: 'abc' is not a number"},
+          {{"set", "controller/base_kp_z", "nan"}, "VALUE: 'nan' is not a finite number"},
+          {{"set", "controller/base_kp_z"}, "VALUE is required"},
+          {{"set", "a", "1", "2"}, "not expected: 2"},
+          {{"get"}, "NAME is required"},
+          {{"frobnicate"}, "unknown command 'frobnicate' (list, get, set)"},
+          {{}, "no command given"},
+          {{"--timeout", "soon", "list"}, "--timeout: 'soon' is not a number"},
+          {{"--timeout", "-1", "list"}, "--timeout: '-1' must be > 0"},
+          {{"--verbose", "list"}, "not expected: --verbose"},
       });
   EXPECT_TRUE(daemon_->sets().empty());
   EXPECT_TRUE(daemon_->gets().empty());
   const auto help = tune({"--help"});
   EXPECT_EQ(help.status, 0);
-  EXPECT_THAT(help.out, HasSubstr("usage: legd-tune"));
+  EXPECT_THAT(help.out, HasSubstr("Usage: legd-tune"));
   EXPECT_THAT(help.out, Not(HasSubstr("legd-tune: error")));
 }
 

@@ -4,10 +4,10 @@
 // velocity (also on Ctrl-C). --wait-mode waits for robot_state_t.daemon_mode and prints
 // the LEGD_EVENT events that quote the request_id. Usage: tools/lcm/README.md.
 //
-// Exit status: 0 sent (and the mode was reached), 1 --wait-mode timed out, 2 usage or
-// LCM error.
+// Exit status (docs/cli.md): 0 sent (and the mode was reached), 1 --wait-mode timed out
+// or LCM failed, 2 usage error.
 
-#include "legd/lcm_tools/args.hpp"
+#include "legd/common/cli.hpp"
 #include "legd/lcm_tools/cli.hpp"
 #include "legd/lcm_tools/clock.hpp"
 #include "legd/lcm_tools/names.hpp"
@@ -133,14 +133,6 @@ std::optional<legd::controller::Envelope> daemon_envelope(lcm::LCM& lcm, double 
   return found;
 }
 
-const char* const kUsage =
-    "usage: legd-ctl [--url URL] [--wait-mode MODE [--timeout S]] COMMAND\n"
-    "  damp | idle | stand | sit | estop | clear-estop\n"
-    "  walk --duration S [--vx M/S] [--vy M/S] [--yaw-rate RAD/S]\n"
-    "       MODE_CONTROL with the velocities at 20 Hz for S seconds, then zero velocity\n"
-    "MODE for --wait-mode: idle, damping, stand_up, control, sit_down, estop.\n"
-    "Exit status: 0 sent (and MODE reached), 1 MODE not reached in time, 2 usage/LCM error.\n";
-
 int run(int argc, char** argv) {
   std::string url = legd::msgs::kUrl;
   std::string wait_mode_name;
@@ -149,35 +141,60 @@ int run(int argc, char** argv) {
   double vy = 0.0;
   double yaw_rate = 0.0;
   double duration = 0.0;
-  ArgParser args;
-  args.text("--url", &url, "URL", "LCM URL (default the daemon's, host-only)");
-  args.text("--wait-mode", &wait_mode_name, "MODE",
-            "wait until robot_state_t reports this daemon mode");
-  args.seconds("--timeout", &timeout, "how long --wait-mode waits (default 5)");
-  args.number("--vx", &vx, "M/S", "walk: forward velocity, heading frame");
-  args.number("--vy", &vy, "M/S", "walk: leftward velocity, heading frame");
-  args.number("--yaw-rate", &yaw_rate, "RAD/S", "walk: yaw rate about world z");
-  args.seconds("--duration", &duration, "walk: how long to repeat the velocity command");
-  const auto words = args.parse(argc, argv);
-  if (words.empty()) throw UsageError("no command");
-  if (words.size() > 1) throw UsageError("unexpected argument '" + words[1] + "'");
-  const auto mode = command_mode(words[0]);
-  if (!mode) throw UsageError("unknown command '" + words[0] + "'");
+  CLI::App app;
+  legd::cli::setup(app, "legd-ctl",
+                   "Operator commands to the daemon's mode machine, as mode_command_t on LEGD_MODE. 'walk' "
+                   "repeats MODE_CONTROL with the velocities at 20 Hz for --duration seconds, then sends zero "
+                   "velocity (also on Ctrl-C). --wait-mode waits until robot_state_t reports the mode and prints "
+                   "the events about the request. tools/lcm/README.md.",
+                   "  0  sent (and, with --wait-mode, the mode was reached)\n"
+                   "  1  the mode was not reached within --timeout, or LCM failed\n"
+                   "  2  usage error\n");
+  legd::cli::add_lcm_url(app, url);
+  auto* wait = app.add_option("--wait-mode", wait_mode_name,
+                              "wait until robot_state_t reports this daemon mode")
+                   ->type_name("MODE")
+                   ->check(CLI::Validator(
+                       [](std::string& text) {
+                         const auto m = parse_mode(text);
+                         if (!m || *m == Mode::MODE_CLEAR_ESTOP) {
+                           return "unknown daemon mode '" + text + "' (" + std::string(mode_names_help()) + ")";
+                         }
+                         return std::string();
+                       },
+                       ""));
+  legd::cli::add_timeout(app, timeout, "how long --wait-mode waits (default 5)")->needs(wait);
+  app.require_subcommand(1, 1);
+  const std::pair<const char*, const char*> simple[] = {
+      {"damp", "DAMPING: joints damped, no stiffness"},
+      {"idle", "IDLE: drives off (only from DAMPING)"},
+      {"stand", "STAND_UP from lying, then CONTROL"},
+      {"sit", "SIT_DOWN to the lying posture, then DAMPING"},
+      {"estop", "ESTOP: damped and latched"},
+      {"clear-estop", "leave ESTOP for DAMPING"},
+  };
+  for (const auto& [name, help] : simple) app.add_subcommand(name, help)->fallthrough();
+  CLI::App* walk_cmd = app.add_subcommand("walk", "MODE_CONTROL with the velocities at 20 Hz for S seconds, "
+                                                  "then zero velocity")
+                           ->fallthrough();
+  walk_cmd->add_option("--vx", vx, "forward velocity, heading frame (default 0)")
+      ->type_name("M/S")
+      ->check(legd::cli::real(-10, 10));
+  walk_cmd->add_option("--vy", vy, "leftward velocity, heading frame (default 0)")
+      ->type_name("M/S")
+      ->check(legd::cli::real(-10, 10));
+  walk_cmd->add_option("--yaw-rate", yaw_rate, "yaw rate about world z (default 0)")
+      ->type_name("RAD/S")
+      ->check(legd::cli::real(-10, 10));
+  legd::cli::add_duration(*walk_cmd, duration, "how long to repeat the velocity command")->required();
+  legd::cli::add_footer(app, "Examples",
+                        "  legd-ctl --wait-mode control --timeout 60 stand\n"
+                        "  legd-ctl walk --vx 0.3 --yaw-rate 0.2 --duration 5\n");
+  if (const auto status = legd::cli::parse(app, argc, argv)) return *status;
+  const auto mode = command_mode(app.get_subcommands().front()->get_name());
   const bool walk = *mode == Mode::MODE_CONTROL;
-  for (const char* option : {"--vx", "--vy", "--yaw-rate", "--duration"}) {
-    if (!walk && args.given(option)) throw UsageError(std::string(option) + " is for walk only");
-  }
-  if (walk && !args.given("--duration")) throw UsageError("walk needs --duration S");
   std::optional<std::int8_t> wanted;
-  if (!wait_mode_name.empty()) {
-    wanted = parse_mode(wait_mode_name);
-    if (!wanted || *wanted == Mode::MODE_CLEAR_ESTOP) {
-      throw UsageError("--wait-mode: unknown daemon mode '" + wait_mode_name + "' (" +
-                       std::string(mode_names_help()) + ")");
-    }
-  } else if (args.given("--timeout")) {
-    throw UsageError("--timeout is for --wait-mode");
-  }
+  if (!wait_mode_name.empty()) wanted = parse_mode(wait_mode_name);
 
   stop_on_signals();
   const auto lcm = open_lcm(url);
@@ -233,20 +250,20 @@ int run(int argc, char** argv) {
     send(0.0, 0.0, 0.0);
   }
   std::fflush(stdout);
-  if (!watch) return kExitOk;
+  if (!watch) return legd::cli::kExitOk;
 
   const bool reached =
       handle_until(*lcm, monotonic_s() + timeout, [&] { return watch->reached(); });
   if (!reached) {
     std::fprintf(stderr, "legd-ctl: daemon mode not %s within %g s (last seen: %s)\n",
                  mode_name(*wanted).c_str(), timeout, watch->last_seen().c_str());
-    return kExitNo;
+    return legd::cli::kExitFailure;
   }
-  return kExitOk;
+  return legd::cli::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return run_main("legd-ctl", kUsage, [&] { return run(argc, argv); });
+  return legd::cli::run("legd-ctl", [&] { return run(argc, argv); });
 }

@@ -3,13 +3,12 @@
 // PATH, a PNG of base height, base velocity, joint torques and loop timing over time.
 // Prints FIGURE lines of what it read. Usage: tools/lcm/README.md.
 //
-// Exit status: 0 done (also without gnuplot: no PNG then), 1 gnuplot failed, 2 usage
-// error or unreadable log / unwritable output.
+// Exit status (docs/cli.md): 0 done (also without gnuplot: no PNG then), 1 an unreadable
+// log, an unwritable output or gnuplot failed, 2 usage error.
 
 #include "plot_columns.hpp"
 
-#include "legd/lcm_tools/args.hpp"
-#include "legd/lcm_tools/cli.hpp"
+#include "legd/common/cli.hpp"
 
 #include <legd/lcm/decode.hpp>
 #include <legd/lcm/defaults.hpp>
@@ -205,30 +204,30 @@ int run_gnuplot(const std::filesystem::path& gnuplot, const std::filesystem::pat
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
-const char* const kUsage =
-    "usage: legd-plot [-o PREFIX] [--no-png] LOG\n"
-    "Writes PREFIX.state.csv, PREFIX.command.csv, PREFIX.timing.csv and, with gnuplot,\n"
-    "PREFIX.png (PREFIX.gnuplot is its script). PREFIX defaults to LOG without .lcm.\n";
-
 int run(int argc, char** argv) {
-  std::string prefix_text;
+  std::string dir_text;
+  std::string log_text;
   bool no_png = false;
-  ArgParser args;
-  args.text("-o", &prefix_text, "PREFIX", "output path prefix (default: LOG without .lcm)");
-  args.flag("--no-png", &no_png, "CSV only, do not run gnuplot");
-  const auto positional = args.parse(argc, argv);
-  if (positional.size() != 1) throw UsageError("give exactly one LOG file");
-  const std::filesystem::path log_path = positional[0];
-  if (!std::filesystem::is_regular_file(log_path)) {
-    throw std::runtime_error("no such log file: " + log_path.string());
-  }
+  CLI::App app;
+  legd::cli::setup(app, "legd-plot",
+                   "Reads an LCM log (lcm-logger's format) and writes CSV files of the robot_state_t, "
+                   "joint_command_t and loop_timing_t it holds, then, if gnuplot is on PATH, a PNG. Prints "
+                   "FIGURE lines of what it read. The files are DIR/STEM.state.csv, STEM.command.csv, "
+                   "STEM.timing.csv, STEM.png (STEM.gnuplot its script), STEM the log's name without its "
+                   "extension. tools/lcm/README.md.",
+                   "  0  done (also without gnuplot: no PNG then)\n"
+                   "  1  the log is unreadable, an output cannot be written, or gnuplot failed\n"
+                   "  2  usage error\n");
+  app.add_option("--output-dir", dir_text, "where the files go (default: the log's directory)")->type_name("DIR");
+  app.add_flag("--no-png", no_png, "CSV only, do not run gnuplot");
+  app.add_option("LOG", log_text, "the LCM log file")->required()->check(legd::cli::existing_file());
+  if (const auto status = legd::cli::parse(app, argc, argv)) return *status;
+  const std::filesystem::path log_path = log_text;
   lcm::LogFile log(log_path.string(), "r");
   if (!log.good()) throw std::runtime_error("cannot read LCM log " + log_path.string());
-  std::filesystem::path prefix = prefix_text;
-  if (prefix.empty()) {
-    prefix = log_path;
-    if (prefix.extension() == ".lcm") prefix.replace_extension();
-  }
+  const std::filesystem::path dir = dir_text.empty() ? log_path.parent_path() : std::filesystem::path(dir_text);
+  if (!dir.empty()) std::filesystem::create_directories(dir);
+  const std::filesystem::path prefix = dir / log_path.stem();
   const auto with_suffix = [&](const char* suffix) {
     return std::filesystem::path(prefix.string() + suffix);
   };
@@ -275,15 +274,15 @@ int run(int argc, char** argv) {
   std::printf("legd-plot: wrote %s, %s, %s\n", states.path().c_str(), commands.path().c_str(),
               timings.path().c_str());
 
-  if (no_png) return kExitOk;
+  if (no_png) return legd::cli::kExitOk;
   if (states.rows() == 0) {
     std::fprintf(stderr, "legd-plot: no robot_state_t in the log, no PNG\n");
-    return kExitOk;
+    return legd::cli::kExitOk;
   }
   const auto gnuplot = find_on_path("gnuplot");
   if (!gnuplot) {
     std::fprintf(stderr, "legd-plot: gnuplot is not on PATH (Debian gnuplot-nox), no PNG\n");
-    return kExitOk;
+    return legd::cli::kExitOk;
   }
   const auto script = with_suffix(".gnuplot");
   const auto png = with_suffix(".png");
@@ -296,14 +295,14 @@ int run(int argc, char** argv) {
   const int status = run_gnuplot(*gnuplot, script);
   if (status != 0) {
     std::fprintf(stderr, "legd-plot: gnuplot %s failed (status %d)\n", script.c_str(), status);
-    return kExitNo;
+    return legd::cli::kExitFailure;
   }
   std::printf("legd-plot: wrote %s\n", png.c_str());
-  return kExitOk;
+  return legd::cli::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return run_main("legd-plot", kUsage, [&] { return run(argc, argv); });
+  return legd::cli::run("legd-plot", [&] { return run(argc, argv); });
 }

@@ -3,7 +3,7 @@
 // Every message is decoded from raw bytes with legd::msgs::try_decode, so a malformed
 // one is counted, never fatal. Usage: tools/lcm/README.md, or legd-spy --help.
 
-#include "legd/lcm_tools/args.hpp"
+#include "legd/common/cli.hpp"
 #include "legd/lcm_tools/cli.hpp"
 #include "legd/lcm_tools/clock.hpp"
 #include "legd/lcm_tools/messages.hpp"
@@ -99,37 +99,44 @@ std::size_t terminal_width() {
   return 0;
 }
 
-const char* const kUsage =
-    "usage: legd-spy [--url URL] [--channel REGEX] [--print CHANNEL]\n"
-    "                [--once | --count N] [--duration S] [--interval S]\n"
-    "Exit status: 0; 1 when --once/--count were not reached within --duration; 2 usage.\n";
-
 int run(int argc, char** argv) {
   std::string url = legd::msgs::kUrl;
   std::string channel = legd::msgs::channel::kAllRegex;
   std::string print_channel;
   bool once = false;
-  long long count = 0;
+  std::uint64_t count = 0;
   double duration = 0.0;
   double interval = 1.0;
-  ArgParser args;
-  args.text("--url", &url, "URL", "LCM URL (default the daemon's, host-only)");
-  args.text("--channel", &channel, "REGEX", "channels to watch (default LEGD_.*)");
-  args.text("--print", &print_channel, "CHANNEL", "dump every message on CHANNEL field by field");
-  args.flag("--once", &once, "stop after the first message (--print: first one decoded)");
-  args.count("--count", &count, "stop after N messages (--print: N decoded on CHANNEL)");
-  args.seconds("--duration", &duration, "stop after S seconds");
-  args.seconds("--interval", &interval, "refresh the view every S seconds (default 1)");
-  const auto positional = args.parse(argc, argv);
-  if (!positional.empty()) throw UsageError("unexpected argument '" + positional.front() + "'");
-  if (once && count > 0) throw UsageError("--once and --count exclude each other");
+  CLI::App app;
+  legd::cli::setup(app, "legd-spy",
+                   "Live view of the legd LCM channels: per channel the message rate, count, bytes, decode "
+                   "failures and a summary of the latest message that decoded. Every message is decoded from "
+                   "raw bytes, so a malformed one is counted, never fatal. tools/lcm/README.md.",
+                   "  0  done (SIGINT/SIGTERM, --duration, or --once/--count reached)\n"
+                   "  1  --once/--count not reached within --duration, or LCM failed\n"
+                   "  2  usage error\n");
+  legd::cli::add_lcm_url(app, url);
+  app.add_option("--channel", channel, "channels to watch, an LCM regex (default " + channel + ")")
+      ->type_name("REGEX");
+  app.add_option("--print", print_channel, "dump every message on CHANNEL field by field")->type_name("CHANNEL");
+  auto* once_flag = app.add_flag("--once", once, "stop after the first message (--print: the first decoded)");
+  legd::cli::add_count(app, count, "stop after N messages (--print: N decoded on CHANNEL)")
+      ->excludes(once_flag);
+  legd::cli::add_duration(app, duration, "stop after S seconds");
+  app.add_option("--interval", interval, "refresh the view every S seconds (default 1)")
+      ->type_name("S")
+      ->check(legd::cli::positive());
+  legd::cli::add_footer(app, "Examples",
+                        "  legd-spy --channel 'LEGD_(STATE|TIMING)'\n"
+                        "  legd-spy --print LEGD_EVENT\n");
+  if (const auto status = legd::cli::parse(app, argc, argv)) return *status;
   if (once) count = 1;
 
   stop_on_signals();
   const auto lcm = open_lcm(url);
   const double start = monotonic_s();
   Spy spy(print_channel, start);
-  long long counted = 0;
+  std::uint64_t counted = 0;
   RawSubscription subscription(*lcm, channel,
                                [&](const lcm::ReceiveBuffer& buffer, const std::string& name) {
                                  counted += spy.on_message(buffer, name) ? 1 : 0;
@@ -156,15 +163,16 @@ int run(int argc, char** argv) {
   if (!live) std::cout << '\n';
   std::cout << spy.table(monotonic_s(), 0) << std::flush;
   if (count > 0 && !reached) {
-    std::fprintf(stderr, "legd-spy: %lld of %lld messages within the time allowed\n", counted,
-                 count);
-    return kExitNo;
+    std::fprintf(stderr, "legd-spy: %llu of %llu messages within the time allowed\n",
+                 static_cast<unsigned long long>(counted),
+                 static_cast<unsigned long long>(count));
+    return legd::cli::kExitFailure;
   }
-  return kExitOk;
+  return legd::cli::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return run_main("legd-spy", kUsage, [&] { return run(argc, argv); });
+  return legd::cli::run("legd-spy", [&] { return run(argc, argv); });
 }

@@ -3,10 +3,10 @@
 // param_ack_t with the same request_id on LEGD_PARAM_ACK; the list is param_list_t on
 // LEGD_PARAM_LIST). Protocol: lcmtypes/README.md, "Parameters". Usage: tools/lcm/README.md.
 //
-// Exit status: 0 answered / accepted, 1 refused (the reason is printed), 2 no answer
-// within --timeout, or a usage error.
+// Exit status (docs/cli.md): 0 answered / accepted, 1 refused (the reason is printed) or no
+// answer within --timeout, 2 usage error.
 
-#include "legd/lcm_tools/args.hpp"
+#include "legd/common/cli.hpp"
 #include "legd/lcm_tools/cli.hpp"
 #include "legd/lcm_tools/clock.hpp"
 #include "legd/lcm_tools/session.hpp"
@@ -100,34 +100,38 @@ void print_table(const legd_msgs::param_list_t& list) {
   if (list.params.empty()) std::cout << "(the daemon declares no parameters)\n";
 }
 
-const char* const kUsage =
-    "usage: legd-tune [--url URL] [--timeout S] COMMAND\n"
-    "  list              every parameter: name, current, default, min, max, unit, description\n"
-    "  get NAME          the value of one parameter\n"
-    "  set NAME VALUE    change a parameter; prints the value in force afterwards\n"
-    "Exit status: 0 accepted/answered, 1 refused, 2 no answer in time or usage error.\n";
-
 int run(int argc, char** argv) {
   std::string url = legd::msgs::kUrl;
   double timeout = 2.0;
-  ArgParser args;
-  args.text("--url", &url, "URL", "LCM URL (default the daemon's, host-only)");
-  args.seconds("--timeout", &timeout, "how long to wait for the daemon's answer (default 2)");
-  const auto words = args.parse(argc, argv);
-  if (words.empty()) throw UsageError("no command (list, get, set)");
-  const std::string& command = words[0];
-  const std::size_t wanted = command == "list"  ? 1
-                             : command == "get" ? 2
-                             : command == "set" ? 3
-                                                : 0;
-  if (wanted == 0) throw UsageError("unknown command '" + command + "' (list, get, set)");
-  if (words.size() != wanted) {
-    throw UsageError(command + " takes " + std::to_string(wanted - 1) + " argument(s), got " +
-                     std::to_string(words.size() - 1));
-  }
-  const std::string name = wanted >= 2 ? words[1] : "";
-  if (command != "list" && name.empty()) throw UsageError("empty parameter name");
-  const double value = command == "set" ? parse_double(words[2], "parameter value") : 0.0;
+  std::string name;
+  double value = 0.0;
+  CLI::App app;
+  legd::cli::setup(app, "legd-tune",
+                   "Lists, reads and sets the daemon's tunable parameters over LCM (param_get_t / param_set_t, "
+                   "answered by a param_ack_t; lcmtypes/README.md, \"Parameters\"). A request without an answer "
+                   "goes out again every second until --timeout. tools/lcm/README.md.",
+                   "  0  answered / accepted\n"
+                   "  1  refused (the daemon's reason on stderr), no answer within --timeout, or LCM failed\n"
+                   "  2  usage error\n");
+  legd::cli::add_lcm_url(app, url);
+  legd::cli::add_timeout(app, timeout, "how long to wait for the daemon's answer (default 2)");
+  app.require_subcommand(1, 1);
+  app.add_subcommand("list", "every parameter: name, current, default, min, max, unit, description")
+      ->fallthrough();
+  CLI::App* get = app.add_subcommand("get", "the value of one parameter")->fallthrough();
+  get->add_option("NAME", name, "the parameter, e.g. controller/torso.kp_z")->required();
+  CLI::App* set = app.add_subcommand("set", "change a parameter; prints the value in force afterwards")
+                      ->fallthrough();
+  set->add_option("NAME", name, "the parameter")->required();
+  set->add_option("VALUE", value, "the new value (a finite number; the daemon checks its range)")
+      ->required()
+      ->check(legd::cli::real(-1e300, 1e300));
+  legd::cli::add_footer(app, "Examples",
+                        "  legd-tune list\n"
+                        "  legd-tune set controller/torso.kp_z 1500\n");
+  if (const auto status = legd::cli::parse(app, argc, argv)) return *status;
+  const std::string command = app.get_subcommands().front()->get_name();
+  if (command != "list" && name.empty()) throw legd::cli::UsageError("empty parameter name");
 
   const auto lcm = open_lcm(url);
   const std::int64_t request_id = fresh_request_id();
@@ -171,7 +175,7 @@ int run(int argc, char** argv) {
                  "and on %s?\n",
                  what.c_str(), static_cast<long long>(request_id), timeout, got.c_str(),
                  url.c_str());
-    return kExitError;
+    return legd::cli::kExitFailure;
   }
   const legd_msgs::param_ack_t& ack = *replies.ack;
   if (!ack.ok) {
@@ -179,7 +183,7 @@ int run(int argc, char** argv) {
                  ack.reason.empty() ? "(no reason given)" : ack.reason.c_str());
     if (command == "set")
       std::printf("%s = %s (unchanged)\n", name.c_str(), number(ack.value).c_str());
-    return kExitNo;
+    return legd::cli::kExitFailure;
   }
   if (command == "list") {
     print_table(*replies.list);
@@ -187,11 +191,11 @@ int run(int argc, char** argv) {
     std::printf("%s = %s%s\n", name.c_str(), number(ack.value).c_str(),
                 command == "set" ? " (accepted)" : "");
   }
-  return kExitOk;
+  return legd::cli::kExitOk;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  return run_main("legd-tune", kUsage, [&] { return run(argc, argv); });
+  return legd::cli::run("legd-tune", [&] { return run(argc, argv); });
 }

@@ -111,7 +111,8 @@ void expect_usage_errors(const std::string& exe, const std::vector<UsageCase>& c
     const auto r = run_tool(exe, c.args);
     EXPECT_EQ(r.status, 2) << c.message << "\n" << r.err;
     EXPECT_THAT(r.err, ::testing::HasSubstr(c.message));
-    EXPECT_THAT(r.err, ::testing::HasSubstr("usage: "));
+    EXPECT_THAT(r.err, ::testing::HasSubstr("Run with --help"));  // docs/cli.md
+    EXPECT_EQ(r.out, "") << c.message;
   }
 }
 
