@@ -5,3 +5,6 @@ foreach(component IN LISTS LEGD_COMPONENTS)
     add_subdirectory(${component})
   endif()
 endforeach()
+
+# The command-line convention of every program (docs/cli.md).
+add_subdirectory(cli)
