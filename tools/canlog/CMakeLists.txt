@@ -3,7 +3,7 @@
 # legd-can-replay on SocketCAN interfaces. docs/simulation.md, "Record and replay".
 if(TARGET legd_drivers)
   legd_add_library(canlog STATIC
-    SOURCES src/log_format.cpp src/recorder.cpp src/replayer.cpp
+    SOURCES src/log_format.cpp src/recorder.cpp src/replayer.cpp src/capture.cpp
     DEPS legd::drivers)
 
   legd_add_executable(legd-can-record SOURCES src/record_main.cpp

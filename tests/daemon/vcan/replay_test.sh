@@ -27,10 +27,6 @@ run_daemon() {  # out-prefix
     --lockstep 500 --requests "$src/tests/daemon/vcan/stand_walk_sit.requests" --ticks "$ticks" \
     >"$1.out" 2>"$1.err" || { tail -20 "$1.err" >&2; fail "legd exited with $?"; }
 }
-commands() {  # the command frames (id 0x080 + node) in order, without timestamps
-  awk '{ split($3, f, "#"); id = f[1]; if (id ~ /^08/) print $2, $3 }' "$1"
-}
-
 # 1. Record a run with the simulated robot.
 "$build/tools/sim_can/legd-sim" --config "$src/config/legd.yaml" --iface-prefix vcan --start lying \
   >"$work/sim.out" 2>"$work/sim.err" &
@@ -64,16 +60,6 @@ sleep 0.5
 kill -INT "$rec"; wait "$rec"
 kill -INT "$replay"; wait "$replay"
 
-commands "$work/recorded.log" >"$work/recorded.cmd"
-commands "$work/replayed.log" >"$work/replayed.cmd"
-n1=$(wc -l <"$work/recorded.cmd")
-n2=$(wc -l <"$work/replayed.cmd")
-echo "FIGURE replay.commands_recorded $n1 count"
-echo "FIGURE replay.commands_replayed $n2 count"
-[ "$n1" -gt $((ticks * 12 / 2)) ] || fail "only $n1 command frames recorded"
-if ! diff -q "$work/recorded.cmd" "$work/replayed.cmd" >/dev/null; then
-  diff "$work/recorded.cmd" "$work/replayed.cmd" | head -20 >&2
-  fail "the replayed run sent other commands"
-fi
-echo "FIGURE replay.commands_identical 1 bool"
+same_commands "$work/recorded.log" "$work/replayed.log" replay $((ticks * 12 / 2))
+n2=$(commands_of "$work/replayed.log" | wc -l)
 echo "replay_test: PASS: $n2 command frames identical (daemon control ticks $control)"

@@ -95,8 +95,62 @@ TEST(LogFormat, ParsesWhatItWritesAndOtherCase) {
   // Lower-case hex and a CR line end (a log edited on another system).
   const LogRecord lower = parse_record("(0000000001.000002) vcan3 0ab##1deadbeef\r", 7);
   EXPECT_EQ(lower.frame, drivers::make_fd_frame(0x0AB, bytes({0xDE, 0xAD, 0xBE, 0xEF}), true));
-  // ESI is accepted (not kept): flags 3 = BRS | ESI.
+  // Flags 3 = BRS | ESI: the frame has BRS, the record keeps ESI too.
   EXPECT_EQ(parse_frame("100##3AA").brs, true);
+  EXPECT_EQ(parse_record("(0000000001.000002) vcan3 100##3AA", 1).fd_flags, 3);
+}
+
+// Every shape real candump -l / -L writes (can-utils 2020.11 on Linux 6.1, which sets the
+// FD-frame flag 0x4 on every FD frame; the platform notes), read and written back the same.
+TEST(LogFormat, EveryCandumpShapeReadsAndWritesBackTheSame) {
+  const char* const lines[] = {
+      "(1734520000.000001) vcan0 123#",                     // classic, no data
+      "(1734520000.000002) vcan0 123#1122334455667788",      // classic, 8 bytes
+      "(1734520000.000003) vcan0 1ABCDEF0#00",               // extended
+      "(1734520000.000004) vcan0 123#R",                     // remote, length 0
+      "(1734520000.000005) vcan0 123#R5",                    // remote asking for 5 bytes
+      "(1734520000.000006) vcan0 12345678#R8",               // extended remote
+      "(1734520000.000007) vcan0 20000004#0004000000000000", // error frame (controller problems)
+      "(1734520000.000008) vcan0 20000040#",                 // error frame, no data (bus off)
+      "(1734520000.000009) vcan0 080##0",                    // FD, no flags, no data
+      "(1734520000.000010) vcan0 080##1AA",                  // FD BRS (Linux < 6.0)
+      "(1734520000.000011) vcan0 080##4AA",                  // FD, FDF (Linux 6.x)
+      "(1734520000.000012) vcan0 080##5AA",                  // FD, FDF | BRS (Linux 6.x)
+      "(1734520000.000013) vcan0 080##6AA",                  // FDF | ESI
+      "(1734520000.000014) vcan0 080##7AA",                  // FDF | ESI | BRS
+      "(1734520000.000015) vcan0 080##F00112233445566778899AABBCCDDEEFF",  // 16 bytes, every bit
+      "(1734520000.000016) vcan0 123#11 R",                  // candump -x: received
+      "(1734520000.000017) vcan0 123##5AA T",                // candump -x: sent by this host
+  };
+  for (const char* line : lines) {
+    const LogRecord r = parse_record(line, 1);
+    EXPECT_EQ(format_record(r), line);
+  }
+  const LogRecord fd = parse_record(lines[11], 1);
+  EXPECT_TRUE(fd.frame.fd);
+  EXPECT_TRUE(fd.frame.brs);
+  EXPECT_EQ(fd.fd_flags, kFdFdf | kFdBrs);
+  const LogRecord rtr = parse_record(lines[4], 1);
+  EXPECT_TRUE(rtr.remote);
+  EXPECT_EQ(rtr.frame.len, 5);
+  EXPECT_FALSE(rtr.frame.fd);
+  EXPECT_THROW((void)parse_frame("123#R5"), std::invalid_argument);  // no CanFrame for it
+  const LogRecord err = parse_record(lines[6], 1);
+  EXPECT_TRUE(err.frame.error);
+  EXPECT_EQ(err.frame.id, 0x4u);
+  EXPECT_EQ(parse_record(lines[15], 1).direction, 'R');
+}
+
+TEST(LogFormat, ReadsWhatCanplayerReadsThatCandumpDoesNotWrite) {
+  // Padding before a short interface name (candump aligns names), tabs, '.' between data
+  // bytes (canplayer's parser takes them), lower case.
+  const LogRecord padded = parse_record("(0000000001.000000)  can0 123#11.22.33", 1);
+  EXPECT_EQ(padded.interface, "can0");
+  EXPECT_EQ(padded.frame, drivers::make_classic_frame(0x123, bytes({0x11, 0x22, 0x33})));
+  const LogRecord tabs = parse_record("(0000000001.000000)\tvcan10\t080##5.aa.bb", 1);
+  EXPECT_EQ(tabs.interface, "vcan10");
+  EXPECT_EQ(tabs.frame, drivers::make_fd_frame(0x080, bytes({0xAA, 0xBB}), true));
+  EXPECT_EQ(parse_record("(0000000001.000000) can0 123#r3", 1).frame.len, 3);
 }
 
 TEST(LogFormat, ParseIsTheInverseOfFormatOverRandomRecords) {
@@ -118,9 +172,14 @@ TEST(LogFormat, ParseIsTheInverseOfFormatOverRandomRecords) {
       f.len = f.fd ? drivers::kCanFdLengthByDlc[pick(16)] : static_cast<std::uint8_t>(pick(9));
     }
     for (std::size_t b = 0; b < f.len; ++b) f.data[b] = static_cast<std::uint8_t>(pick(256));
-    const LogRecord r = record(static_cast<std::int64_t>(pick(10'000'000'000ULL)),
-                               static_cast<std::int32_t>(pick(1'000'000)),
-                               "can" + std::to_string(pick(16)), f);
+    LogRecord r = record(static_cast<std::int64_t>(pick(10'000'000'000ULL)),
+                         static_cast<std::int32_t>(pick(1'000'000)), "can" + std::to_string(pick(16)), f);
+    if (f.fd) r.fd_flags = static_cast<std::uint8_t>((pick(16) & ~kFdBrs) | (f.brs ? kFdBrs : 0));
+    if (!f.fd && !f.error && pick(8) == 0) {  // a remote frame: a length, no data
+      r.remote = true;
+      r.frame.data = {};
+    }
+    r.direction = "\0RT"[pick(3)];
     const std::string line = format_record(r);
     const LogRecord back = parse_record(line, 1);
     ASSERT_EQ(back, r) << line;
@@ -134,7 +193,6 @@ TEST(LogFormat, MalformedLinesAreRefusedWithLineNumberAndReason) {
     const char* reason;
   };
   const Case cases[] = {
-      {"1436509052.249713 can0 123#11", "does not start with '('"},
       {"(1436509052.249713 can0 123#11", "timestamp without ')'"},
       {"(1436509052) can0 123#11", "SECONDS.MICROSECONDS"},
       {"(14365x9052.249713) can0 123#11", "seconds are not"},
@@ -150,10 +208,14 @@ TEST(LogFormat, MalformedLinesAreRefusedWithLineNumberAndReason) {
       {"(1436509052.249713) can0 123#1122334455667788AA", "more than 8 data bytes"},
       {"(1436509052.249713) can0 123#1X", "data is not hexadecimal"},
       {"(1436509052.249713) can0 123##", "without its flags digit"},
-      {"(1436509052.249713) can0 123##4AA", "unknown CAN FD flag"},
+      {"(1436509052.249713) can0 123##GAA", "flags digit is not hexadecimal"},
       {"(1436509052.249713) can0 123##1112233445566778899", "is not 0..8, 12"},
-      {"(1436509052.249713) can0 123#R", "remote frames"},
+      {"(1436509052.249713) can0 123#R9", "length digit must be 0..8"},
+      {"(1436509052.249713) can0 123#R12", "text after a remote frame"},
+      {"(1436509052.249713) can0 20000004#R", "error frame cannot be a remote frame"},
       {"(1436509052.249713) can0 123#11 extra", "text after the frame"},
+      {"(1436509052.249713) can0 123#11 R extra", "text after the frame"},
+      {"(1436509052.249713) can0 123#11..22", "data is not hexadecimal"},
       {"(1436509052.249713) averyveryverylongname 123#11", "longer than 15"},
       {"(1436509052.249713) can0 20000004##100", "error frame cannot be CAN FD"},
   };
@@ -172,8 +234,21 @@ TEST(LogFormat, MalformedLinesAreRefusedWithLineNumberAndReason) {
   }
 }
 
+TEST(LogFormat, ALineWithoutItsTimestampIsRefusedByTheParser) {
+  // read_log skips it (as canplayer does), parse_record says why it is no record.
+  try {
+    (void)parse_record("1436509052.249713 can0 123#11", 9);
+    ADD_FAILURE() << "accepted";
+  } catch (const LogParseError& e) {
+    EXPECT_NE(e.reason().find("does not start with '('"), std::string::npos) << e.what();
+  }
+}
+
 TEST(LogFormat, ReadLogSkipsCommentsAndBlankLines) {
-  std::istringstream log("# recorded by a test\n\n(0000000001.000000) can0 001#00\n(0000000001.000001) can1 002##1\n");
+  // As canplayer: every line not starting with '(' (candump -l writes DROPCOUNT notes).
+  std::istringstream log("# recorded by a test\n\n(0000000001.000000) can0 001#00\n"
+                         "DROPCOUNT: dropped 3 CAN frames on 'can0' socket (total drops 3)\n"
+                         "(0000000001.000001) can1 002##1\n");
   const auto records = read_log(log);
   ASSERT_EQ(records.size(), 2u);
   EXPECT_EQ(records[1].interface, "can1");

@@ -414,7 +414,7 @@ TEST(SimCanVcan, TheRecordersLogPlaysThroughCanplayer) {
   int record_status = -1;
   const std::string record_output = finish_child(recorder, record_status);
   EXPECT_EQ(record_status, 0) << record_output;
-  EXPECT_NE(record_output.find("FIGURE canlog.record.frames " + std::to_string(log.size()) + "\n"),
+  EXPECT_NE(record_output.find("FIGURE canlog.record.frames " + std::to_string(log.size()) + " count\n"),
             std::string::npos) << record_output;
   std::ifstream recorded_in("sim_can_vcan_recorded.log");
   const auto recorded = canlog::read_log(recorded_in);
@@ -503,8 +503,8 @@ TEST(SimCanVcan, LegdCanReplayCliAnswersTheRecordedTicks) {
   EXPECT_EQ(complete, kLogTicks);
   expect_same_as_recorded(host, kLogTicks);
   EXPECT_EQ(status, 0) << output;
-  EXPECT_NE(output.find("FIGURE canlog.replay.syncs_answered 400\n"), std::string::npos) << output;
-  EXPECT_NE(output.find("FIGURE canlog.replay.tick_mismatches 0\n"), std::string::npos) << output;
+  EXPECT_NE(output.find("FIGURE canlog.replay.syncs_answered 400 count\n"), std::string::npos) << output;
+  EXPECT_NE(output.find("FIGURE canlog.replay.tick_mismatches 0 count\n"), std::string::npos) << output;
   std::printf("%s", output.c_str());
 }
 

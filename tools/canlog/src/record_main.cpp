@@ -6,11 +6,16 @@
 // NAME=IFACE writes NAME instead of the interface's name (e.g. can0=vcan0, to log under
 // the config's bus names; docs/cli.md). Stops on SIGINT/SIGTERM, after N frames or S seconds,
 // then prints "FIGURE canlog.record.frames N". It says "ready" on stderr once listening.
+//
+// It reads as candump does (legd/canlog/capture.hpp): every frame with the kernel's receive
+// timestamp, remote frames, error frames and the FD flags as the kernel delivered them, so
+// its log matches `candump -L` of the same traffic line for line.
 
 #include <poll.h>
 #include <time.h>
 
-#include <array>
+#include <cerrno>
+#include <cstring>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -23,8 +28,7 @@
 #include "cli_common.hpp"
 #include "legd/common/cli.hpp"
 #include "legd/canlog/log_format.hpp"
-#include "legd/canlog/recorder.hpp"
-#include "legd/drivers/socket_can_bus.hpp"
+#include "legd/canlog/capture.hpp"
 
 using legd::canlog::cli::g_stop;
 using legd::canlog::cli::monotonic_s;
@@ -60,66 +64,51 @@ int main(int argc, char** argv) {
           ""));
   legd::cli::add_footer(app, "Example", "  legd-can-record -o run.log --iface can0=vcan0 --iface can1=vcan1\n");
   if (const auto status = legd::cli::parse(app, argc, argv)) return *status;
-  std::vector<std::string> interfaces;
-  std::vector<std::string> log_names;
+  std::vector<legd::canlog::Capture::Source> sources;
   for (const std::string& spec : specs) {
     const auto eq = spec.find('=');
-    interfaces.push_back(eq == std::string::npos ? spec : spec.substr(eq + 1));
-    log_names.push_back(eq == std::string::npos ? spec : spec.substr(0, eq));
+    sources.push_back(eq == std::string::npos ? legd::canlog::Capture::Source{spec, spec}
+                                              : legd::canlog::Capture::Source{spec.substr(eq + 1), spec.substr(0, eq)});
   }
 
   try {
     std::FILE* out = stdout;
     if (!output.empty()) {
       out = std::fopen(output.c_str(), "w");
-      if (out == nullptr) throw std::runtime_error("cannot write " + output);
+      if (out == nullptr) throw std::runtime_error("cannot write " + output + ": " + std::strerror(errno));
     }
-    legd::drivers::SocketCanOptions options;
-    options.fd = true;
-    options.receive_buffer_bytes = 1 << 20;
-    std::vector<legd::drivers::SocketCanBus> buses(interfaces.size());
-    std::vector<pollfd> fds;
-    for (std::size_t b = 0; b < interfaces.size(); ++b) {
-      buses[b].open(interfaces[b], options);
-      fds.push_back({buses[b].native_handle(), POLLIN, 0});
-    }
+    legd::canlog::Capture capture(sources);
     stop_on_signals();
     std::fprintf(stderr, "legd-can-record: ready\n");
     std::fflush(stderr);
 
     const double end_time = seconds > 0.0 ? monotonic_s() + seconds : 0.0;
-    unsigned long long frames = 0;
-    std::array<legd::drivers::CanFrame, 64> batch;
-    legd::canlog::LogRecord record;
+    std::uint64_t frames = 0;
+    std::vector<legd::canlog::LogRecord> records;
     while (!g_stop.load() && (count == 0 || frames < count)) {
       if (end_time > 0.0 && monotonic_s() >= end_time) break;
-      if (::poll(fds.data(), fds.size(), 50) <= 0) continue;
-      for (std::size_t b = 0; b < buses.size(); ++b) {
-        for (;;) {
-          const std::size_t n = buses[b].receive(batch);
-          for (std::size_t i = 0; i < n && (count == 0 || frames < count); ++i) {
-            // Receive time, not the kernel's timestamp: good to the poll's wake-up.
-            const std::int64_t t = legd::canlog::wall_clock_us();
-            record.sec = t / 1'000'000;
-            record.usec = static_cast<std::int32_t>(t % 1'000'000);
-            record.interface = log_names[b];
-            record.frame = batch[i];
-            std::fprintf(out, "%s\n", legd::canlog::format_record(record).c_str());
-            ++frames;
-          }
-          if (n < batch.size()) break;
-        }
+      records.clear();
+      (void)capture.read(50, records);
+      for (const auto& record : records) {
+        if (count != 0 && frames >= count) break;
+        std::fprintf(out, "%s\n", legd::canlog::format_record(record).c_str());
+        ++frames;
+      }
+      std::fflush(out);  // a line per frame as it comes, as candump -L does
+    }
+    if (std::ferror(out) != 0) throw std::runtime_error("cannot write " + (output.empty() ? "stdout" : output));
+    if (out != stdout) std::fclose(out);
+    std::fprintf(output.empty() ? stderr : stdout, "FIGURE canlog.record.frames %llu count\n",
+                 static_cast<unsigned long long>(frames));
+    for (std::size_t b = 0; b < sources.size(); ++b) {
+      if (capture.dropped(b) > 0) {
+        std::fprintf(stderr, "legd-can-record: %s: %llu frames lost (receive queue full)\n",
+                     sources[b].interface.c_str(), static_cast<unsigned long long>(capture.dropped(b)));
       }
     }
-    std::fflush(out);
-    if (out != stdout) std::fclose(out);
-    std::fprintf(output.empty() ? stderr : stdout, "FIGURE canlog.record.frames %llu\n", frames);
-    for (std::size_t b = 0; b < buses.size(); ++b) {
-      if (buses[b].counters().rx_overflow > 0) {
-        std::fprintf(stderr, "legd-can-record: %s: %llu frames lost (receive queue full)\n",
-                     interfaces[b].c_str(),
-                     static_cast<unsigned long long>(buses[b].counters().rx_overflow));
-      }
+    if (capture.unstamped() > 0) {
+      std::fprintf(stderr, "legd-can-record: %llu frames came without a kernel timestamp (stamped on reading)\n",
+                   static_cast<unsigned long long>(capture.unstamped()));
     }
     return 0;
   } catch (const std::exception& e) {

@@ -75,6 +75,12 @@ int main(int argc, char** argv) {
 
   try {
     legd::canlog::ReplayScript script = legd::canlog::make_script(legd::canlog::read_log_file(log));
+    const std::size_t remote_frames = script.remote_frames;
+    const std::size_t error_frames = script.error_frames;
+    if (remote_frames + error_frames > 0) {
+      std::fprintf(stderr, "legd-can-replay: %zu remote and %zu error frames in %s are not replayed\n",
+                   remote_frames, error_frames, log.c_str());
+    }
     legd::drivers::SocketCanOptions options;
     options.fd = true;
     options.receive_buffer_bytes = 1 << 20;
@@ -108,12 +114,14 @@ int main(int argc, char** argv) {
       }
     }
     const legd::canlog::ReplayReport r = replayer.report();
-    std::printf("FIGURE canlog.replay.syncs_answered %llu\n", static_cast<unsigned long long>(r.syncs_answered));
-    std::printf("FIGURE canlog.replay.frames_sent %llu\n", static_cast<unsigned long long>(r.frames_sent));
-    std::printf("FIGURE canlog.replay.extra_syncs %llu\n", static_cast<unsigned long long>(r.extra_syncs));
-    std::printf("FIGURE canlog.replay.tick_mismatches %llu\n", static_cast<unsigned long long>(r.tick_mismatches));
-    std::printf("FIGURE canlog.replay.ticks_unplayed %llu\n", static_cast<unsigned long long>(r.ticks_unplayed));
-    std::printf("FIGURE canlog.replay.bad_syncs %llu\n", static_cast<unsigned long long>(r.bad_syncs));
+    std::printf("FIGURE canlog.replay.syncs_answered %llu count\n", static_cast<unsigned long long>(r.syncs_answered));
+    std::printf("FIGURE canlog.replay.frames_sent %llu count\n", static_cast<unsigned long long>(r.frames_sent));
+    std::printf("FIGURE canlog.replay.extra_syncs %llu count\n", static_cast<unsigned long long>(r.extra_syncs));
+    std::printf("FIGURE canlog.replay.tick_mismatches %llu count\n", static_cast<unsigned long long>(r.tick_mismatches));
+    std::printf("FIGURE canlog.replay.ticks_unplayed %llu count\n", static_cast<unsigned long long>(r.ticks_unplayed));
+    std::printf("FIGURE canlog.replay.bad_syncs %llu count\n", static_cast<unsigned long long>(r.bad_syncs));
+    std::printf("FIGURE canlog.replay.remote_frames_skipped %zu count\n", remote_frames);
+    std::printf("FIGURE canlog.replay.error_frames_skipped %zu count\n", error_frames);
     std::fflush(stdout);
     if (!r.clean()) {
       std::fprintf(stderr, "legd-can-replay: mismatch: %llu SYNCs beyond the recording, %llu tick "

@@ -36,7 +36,11 @@ ReplayScript make_script(const std::vector<LogRecord>& log) {
     }
     auto& ticks = script.ticks[i];
     const drivers::CanFrame& frame = record.frame;
-    if (is_sync_id(frame)) {
+    if (record.remote) {
+      ++script.remote_frames;  // our buses neither send nor take remote frames
+    } else if (frame.error) {
+      ++script.error_frames;  // a controller's report, not traffic: nothing to send
+    } else if (is_sync_id(frame)) {
       ++script.host_frames;
       protocol::Sync sync;
       if (protocol::decode_sync(frame, sync) != protocol::DecodeStatus::kOk) {

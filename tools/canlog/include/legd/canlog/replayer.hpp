@@ -7,7 +7,9 @@
 // next SYNC, belongs to it. Device side means every frame that is neither a SYNC nor a
 // drive command (ids 0x080..0x0FF): drive and IMU replies, and whatever else a device
 // put on the bus, malformed replies included, so a recorded fault replays as a fault.
-// Frames before an interface's first SYNC are left out (counted).
+// Frames before an interface's first SYNC are left out (counted), and so are remote
+// frames and error frames (counted): the drivers send neither, and an error frame is a
+// controller's report of the bus, not traffic one could put back on it.
 //
 // Replayer::serve() reads what the host sent on one bus and answers every SYNC with the
 // frames of the matching recorded tick: the n-th SYNC on that bus gets the n-th recorded
@@ -39,6 +41,8 @@ struct ReplayScript {
   std::vector<std::vector<ReplayTick>> ticks;  ///< per interface
   std::size_t frames_before_first_sync = 0;  ///< device frames dropped (no tick yet)
   std::size_t host_frames = 0;               ///< SYNCs and commands in the log
+  std::size_t remote_frames = 0;             ///< remote (RTR) frames: not replayed
+  std::size_t error_frames = 0;              ///< error frames (a controller's reports): not replayed
 };
 
 /// Cuts a log into ticks (see above). A SYNC that does not decode still opens a tick
