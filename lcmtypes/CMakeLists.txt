@@ -89,5 +89,10 @@ target_include_directories(legd_lcmtypes INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/i
 # -Werror); consumers must not inherit its warnings.
 target_include_directories(legd_lcmtypes SYSTEM INTERFACE ${legd_lcm_gen_dir})
 target_link_libraries(legd_lcmtypes INTERFACE ${legd_lcm_library})
+# lcm-gen 1.3.1's headers decode and encode a double through an int64_t* to it
+# (lcm_coretypes.h): with strict aliasing GCC 12 at -O2/-O3 reads the double before the
+# store and gets 0 (every vx of a mode_command_t decoded into a local; test_lcm_codec,
+# DoublesDecodeIntoALocalAtFullOptimisation). Everything that includes them opts out.
+target_compile_options(legd_lcmtypes INTERFACE -fno-strict-aliasing)
 target_compile_features(legd_lcmtypes INTERFACE cxx_std_20)
 

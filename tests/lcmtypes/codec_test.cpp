@@ -5,6 +5,7 @@
 
 #include <legd/lcm/decode.hpp>
 #include <legd/lcm/defaults.hpp>
+#include <legd_msgs/mode_command_t.hpp>
 #include <legd/testing/paths.hpp>
 
 #include <gmock/gmock.h>
@@ -95,6 +96,33 @@ TEST(Codec, TryDecodeSurvivesAMalformedStringLength) {
 template <class... Ts>
 std::vector<std::int64_t> hashes(::testing::Types<Ts...> /*types*/) {
   return {Ts::getHash()...};
+}
+
+// lcm-gen 1.3.1 decodes a double through an int64_t* to it (lcm_coretypes.h,
+// __double_decode_array): under -O2/-O3 strict aliasing lets GCC 12 read the double
+// before the store and get 0. Seen in legd-plot: every vx of a logged mode_command_t
+// came out 0 while the bytes held 0.2. legd::lcmtypes compiles its users with
+// -fno-strict-aliasing; this decodes the same bytes into a local, as that code did.
+const unsigned char kWalkBytes[] = {0x5f, 0x2d, 0x64, 0x67, 0x35, 0x78, 0x23, 0xa0,   // fingerprint
+                                    0, 0, 0, 0, 0x3b, 0xb1, 0xad, 0xc4,               // utime
+                                    0, 0, 0, 0, 0, 0, 0, 0,                           // request_id
+                                    3,                                                // requested_mode
+                                    0x3f, 0xc9, 0x99, 0x99, 0x99, 0x99, 0x99, 0x9a,   // vx 0.2
+                                    0xbf, 0xb9, 0x99, 0x99, 0x99, 0x99, 0x99, 0x9a,   // vy -0.1
+                                    0x40, 0x09, 0x21, 0xfb, 0x54, 0x44, 0x2d, 0x18};  // yaw_rate pi
+
+// A field of a message decoded into a local and returned at once: the shape that went wrong.
+template <double legd_msgs::mode_command_t::*Field>
+double decoded(const unsigned char* bytes, std::size_t size) {
+  legd_msgs::mode_command_t m{};
+  if (!legd::msgs::try_decode(bytes, size, m)) return -1.0;
+  return m.*Field;
+}
+
+TEST(Codec, DoublesDecodeIntoALocalAtFullOptimisation) {
+  EXPECT_EQ(decoded<&legd_msgs::mode_command_t::vx>(kWalkBytes, sizeof kWalkBytes), 0.2);
+  EXPECT_EQ(decoded<&legd_msgs::mode_command_t::vy>(kWalkBytes, sizeof kWalkBytes), -0.1);
+  EXPECT_EQ(decoded<&legd_msgs::mode_command_t::yaw_rate>(kWalkBytes, sizeof kWalkBytes), 3.141592653589793);
 }
 
 TEST(Codec, EveryTypeHasItsOwnFingerprint) {
