@@ -11,7 +11,7 @@ if(TARGET legd_lcm_tools)
   legd_target_defaults(legd_lcm_tools_test_support)
 
   # Argument parsing, names, safe decoding and summaries, without LCM traffic.
-  legd_add_test(test_lcm_tools_lib SOURCES lib_test.cpp
+  legd_add_test(test_lcm_tools_lib SOURCES lib_test.cpp log_reader_test.cpp
                 LIBS legd_lcm_tools_test_support LABELS lcm_tools)
 
   set(legd_lcm_tool_exes

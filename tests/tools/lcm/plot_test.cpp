@@ -1,13 +1,17 @@
 // legd-plot, the real binary, on a small LCM log this test writes with lcm::LogFile
-// (the format lcm-logger writes): FIGURE lines, CSV contents, a PNG where gnuplot is on
-// PATH, one malformed message counted, bad input.
+// (the format lcm-logger writes): robot time on every axis (the log's utime runs three
+// times slower, as in a lock-step run), the joints' and feet's names, the mode phases,
+// commanded and estimated velocity, contacts; a PNG where gnuplot is on PATH; one
+// malformed message counted; truncated, corrupt and hostile logs refused with exit 1.
 
 #include "child.hpp"
 #include "encode.hpp"
 
 #include <legd/lcm/defaults.hpp>
+#include <legd_msgs/controller_status_t.hpp>
 #include <legd_msgs/joint_command_t.hpp>
 #include <legd_msgs/loop_timing_t.hpp>
+#include <legd_msgs/mode_command_t.hpp>
 #include <legd_msgs/robot_info_t.hpp>
 #include <legd_msgs/robot_state_t.hpp>
 
@@ -18,7 +22,9 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
+#include <iterator>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -29,13 +35,17 @@ namespace {
 using namespace legd::lcm_tools::testing;
 namespace ch = legd::msgs::channel;
 namespace fs = std::filesystem;
+using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
 using ::testing::StartsWith;
 
 constexpr int kJoints = 12;
 constexpr int kTicks = 400;
+constexpr int kFirstTick = 1000;  // robot time 2.5 s at the first message
 constexpr std::int64_t kStartUs = 1'000'000'000;
-constexpr std::int64_t kPeriodUs = 2500;  // 400 Hz
+constexpr std::int64_t kUtimePerTickUs = 7500;  // a lock-step run: 3 x slower than 400 Hz
+const char* const kJointNames[kJoints] = {"LF_HAA", "LF_HFE", "LF_KFE", "RF_HAA", "RF_HFE", "RF_KFE",
+                                          "LH_HAA", "LH_HFE", "LH_KFE", "RH_HAA", "RH_HFE", "RH_KFE"};
 
 class LegdPlot : public ::testing::Test {
  protected:
@@ -45,7 +55,9 @@ class LegdPlot : public ::testing::Test {
     fs::create_directories(dir_);
     log_ = dir_ / "run.lcm";
   }
-  void TearDown() override { fs::remove_all(dir_); }
+  void TearDown() override {
+    if (std::getenv("LEGD_TEST_KEEP") == nullptr) fs::remove_all(dir_);
+  }
 
   template <class Message>
   static void write(lcm::LogFile& log, const char* channel, const Message& m) {
@@ -61,21 +73,31 @@ class LegdPlot : public ::testing::Test {
     ASSERT_EQ(log.writeEvent(&event), 0);
   }
 
-  /// 1 s at 400 Hz: state and command per tick, a timing message after 0.5 s and 1 s,
-  /// a robot_info_t (not plotted) and one malformed robot_state_t.
-  void write_log() {
-    lcm::LogFile log(log_.string(), "w");
+  /// 1 s of robot time at 400 Hz (3 s of utime): state, command and (every 40th tick)
+  /// controller status per tick, DAMPING for 100 ticks, STAND_UP 100, CONTROL 200; the
+  /// base heads +90 deg and moves +0.25 m/s along world y (forward in its heading);
+  /// walking commands of 0.2 m/s at 20 Hz from tick 1200 to 1300, then none; a timing
+  /// message after 0.5 s and 1 s; a robot_info_t with the names; one malformed state.
+  void write_log(const fs::path& path) {
+    lcm::LogFile log(path.string(), "w");
     ASSERT_TRUE(log.good());
     legd_msgs::robot_info_t info{};
     info.utime = kStartUs;
     info.robot_name = "anymal_c";
+    info.num_joints = kJoints;
+    info.joint_names.assign(std::begin(kJointNames), std::end(kJointNames));
+    info.foot_names[0] = "LF";
+    info.foot_names[1] = "RF";
+    info.foot_names[2] = "LH";
+    info.foot_names[3] = "RH";
     ASSERT_NO_FATAL_FAILURE(write(log, ch::kRobotInfo, info));
     for (int i = 0; i < kTicks; ++i) {
-      const std::int64_t utime = kStartUs + i * kPeriodUs;
+      const std::int64_t tick = kFirstTick + i;
+      const std::int64_t utime = kStartUs + i * kUtimePerTickUs;
       legd_msgs::robot_state_t state{};
       state.utime = utime;
-      state.tick = i;
-      state.daemon_mode = 3;
+      state.tick = tick;
+      state.daemon_mode = i < 100 ? 1 : i < 200 ? 2 : 3;
       state.base_valid = 1;
       state.num_joints = kJoints;
       state.q.assign(kJoints, 0.0);
@@ -86,12 +108,16 @@ class LegdPlot : public ::testing::Test {
       state.joint_status.assign(kJoints, 1);
       state.joint_reply_age_us.assign(kJoints, 100);
       state.base_position[2] = 0.5 + 0.0001 * i;
-      state.base_linear_velocity[0] = 0.25;
+      state.base_orientation[0] = std::sqrt(0.5);  // yaw +90 deg about world z
+      state.base_orientation[3] = std::sqrt(0.5);
+      state.base_linear_velocity[1] = 0.25;
+      state.base_angular_velocity[2] = 0.1;
+      for (std::size_t f = 0; f < 4; ++f) state.foot_contact[f] = (i / 50 + static_cast<int>(f)) % 2 == 0;
       ASSERT_NO_FATAL_FAILURE(write(log, ch::kState, state));
 
       legd_msgs::joint_command_t command{};
       command.utime = utime;
-      command.tick = i;
+      command.tick = tick;
       command.num_joints = kJoints;
       command.mode.assign(kJoints, legd_msgs::joint_command_t::MODE_JOINT_IMPEDANCE);
       command.tau.assign(kJoints, -1.5);
@@ -99,10 +125,28 @@ class LegdPlot : public ::testing::Test {
       command.kp.assign(kJoints, 80.0);
       ASSERT_NO_FATAL_FAILURE(write(log, ch::kCommand, command));
 
+      if (i % 40 == 0) {
+        legd_msgs::controller_status_t status{};
+        status.utime = utime;
+        status.tick = tick;
+        for (std::size_t f = 0; f < 4; ++f) {
+          status.contact_state[f] = f == 1 ? legd_msgs::controller_status_t::CONTACT_SWING
+                                           : legd_msgs::controller_status_t::CONTACT_STANCE;
+        }
+        ASSERT_NO_FATAL_FAILURE(write(log, ch::kStatus, status));
+      }
+      // legd-ctl walk: 20 Hz by the wall clock, i.e. every 6.67 ticks here.
+      if (tick >= 1200 && tick < 1300 && (i * kUtimePerTickUs) % 50'000 < kUtimePerTickUs) {
+        legd_msgs::mode_command_t walk{};
+        walk.utime = utime + 100;  // sent just after this state was sampled
+        walk.requested_mode = legd_msgs::mode_command_t::MODE_CONTROL;
+        walk.vx = 0.2;
+        ASSERT_NO_FATAL_FAILURE(write(log, ch::kMode, walk));
+      }
       if (i == kTicks / 2 - 1 || i == kTicks - 1) {
         legd_msgs::loop_timing_t timing{};
         timing.utime = utime;
-        timing.first_tick = i + 1 - kTicks / 2;
+        timing.first_tick = tick + 1 - kTicks / 2;
         timing.window_ticks = kTicks / 2;
         timing.period_target_us = 2500;
         timing.wakeup_latency_p99_us = 380.0F;
@@ -115,6 +159,17 @@ class LegdPlot : public ::testing::Test {
             write_bytes(log, ch::kState, utime, std::vector<std::uint8_t>(30, 0xee)));
       }
     }
+  }
+  void write_log() { write_log(log_); }
+
+  std::vector<char> log_bytes() const {
+    std::ifstream in(log_, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), {}};
+  }
+  fs::path write_file(const std::string& name, const std::vector<char>& bytes) const {
+    const fs::path p = dir_ / name;
+    std::ofstream(p, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+    return p;
   }
 
   static std::vector<std::string> lines_of(const fs::path& path) {
@@ -134,44 +189,76 @@ class LegdPlot : public ::testing::Test {
   fs::path log_;
 };
 
-TEST_F(LegdPlot, FiguresAndCsvOfALog) {
+TEST_F(LegdPlot, FiguresAndCsvOfALogOverRobotTime) {
   ASSERT_NO_FATAL_FAILURE(write_log());
   const auto r = run_tool(LEGD_PLOT_EXE, {"--no-png", log_.string()});
   ASSERT_EQ(r.status, 0) << r.out << r.err;
-  EXPECT_THAT(r.out, HasSubstr("FIGURE log.events 804 count\n"));  // 400 + 400 + 2 + 1 + 1
   EXPECT_THAT(r.out, HasSubstr("FIGURE log.state.messages 400 count\n"));
+  // By robot time (ticks), not by utime, which ran 3 x slower here.
   EXPECT_THAT(r.out, HasSubstr("FIGURE log.state.rate 400.0 Hz\n"));
   EXPECT_THAT(r.out, HasSubstr("FIGURE log.command.messages 400 count\n"));
-  EXPECT_THAT(r.out, HasSubstr("FIGURE log.command.rate 400.0 Hz\n"));
+  EXPECT_THAT(r.out, HasSubstr("FIGURE log.status.messages 10 count\n"));
   EXPECT_THAT(r.out, HasSubstr("FIGURE log.timing.messages 2 count\n"));
   EXPECT_THAT(r.out, HasSubstr("FIGURE log.decode_failures 1 count\n"));
+  EXPECT_THAT(r.out, HasSubstr("FIGURE log.period 0.002500 s\n"));  // loop_timing_t's
+  EXPECT_THAT(r.out, HasSubstr("FIGURE log.robot_time 0.998 s\n"));
+  EXPECT_THAT(r.out, HasSubstr("FIGURE log.mode.DAMPING 0.250 s\n"));
+  EXPECT_THAT(r.out, HasSubstr("FIGURE log.mode.STAND_UP 0.250 s\n"));
+  EXPECT_THAT(r.out, ContainsRegex("FIGURE log.mode.CONTROL 0.49[78] s\n"));  // 199 ticks
 
   // By default the files go next to the log, named after it (run.lcm: run.*).
   const auto state = lines_of(dir_ / "run.state.csv");
   ASSERT_EQ(state.size(), 1U + kTicks);
   EXPECT_THAT(state[0], StartsWith("t_s,utime_us,tick,daemon_mode,base_valid,base_x,base_y,base_z,"
                                    "base_qw,base_qx,base_qy,base_qz,base_vx,base_vy,base_vz,"
-                                   "base_wx,base_wy,base_wz,q_0,"));
+                                   "base_wx,base_wy,base_wz,base_vx_h,base_vy_h,base_wz_w,"
+                                   "contact_LF,contact_RF,contact_LH,contact_RH,q_LF_HAA,"));
   const auto header = cells(state[0]);
-  ASSERT_EQ(header.size(), 18U + 3U * kJoints);
-  EXPECT_EQ(header.back(), "tau_11");
-  const auto row = cells(state[101]);  // tick 100
+  ASSERT_EQ(header.size(), 25U + 3U * kJoints);
+  EXPECT_EQ(header.back(), "tau_RH_KFE");
+  const auto row = cells(state[101]);  // tick 1100
   ASSERT_EQ(row.size(), header.size());
-  EXPECT_EQ(row[0], "0.250000");  // t_s from the first message
-  EXPECT_EQ(row[1], std::to_string(kStartUs + 100 * kPeriodUs));
-  EXPECT_EQ(row[2], "100");
-  EXPECT_DOUBLE_EQ(std::stod(row[7]), 0.51);                 // base_z
-  EXPECT_DOUBLE_EQ(std::stod(row[12]), 0.25);                // base_vx
-  EXPECT_DOUBLE_EQ(std::stod(row.back()), 11 + 0.01 * 100);  // tau_11
+  EXPECT_EQ(row[0], "2.750000");  // robot time: tick x 2.5 ms
+  EXPECT_EQ(row[1], std::to_string(kStartUs + 100 * kUtimePerTickUs));
+  EXPECT_EQ(row[2], "1100");
+  EXPECT_EQ(row[3], "2");                                     // STAND_UP
+  EXPECT_DOUBLE_EQ(std::stod(row[7]), 0.51);                  // base_z
+  EXPECT_NEAR(std::stod(row[18]), 0.25, 1e-9);                // base_vx_h: forward in the heading
+  EXPECT_NEAR(std::stod(row[19]), 0.0, 1e-9);                 // base_vy_h
+  EXPECT_NEAR(std::stod(row[20]), 0.1, 1e-9);                 // base_wz_w
+  EXPECT_EQ(row[21], "1");                                    // contact_LF at i = 100
+  EXPECT_EQ(row[22], "0");                                    // contact_RF
+  EXPECT_DOUBLE_EQ(std::stod(row.back()), 11 + 0.01 * 100);  // tau_RH_KFE
 
   const auto command = lines_of(dir_ / "run.command.csv");
   ASSERT_EQ(command.size(), 1U + kTicks);
   const auto command_header = cells(command[0]);
   ASSERT_EQ(command_header.size(), 3U + 6U * kJoints);
-  EXPECT_EQ(command_header[3], "mode_0");
+  EXPECT_EQ(command_header[3], "mode_LF_HAA");
   const auto command_row = cells(command[1]);
+  EXPECT_EQ(command_row[0], "2.500000");
   EXPECT_EQ(command_row[3], "4");               // MODE_JOINT_IMPEDANCE
-  EXPECT_EQ(command_row[3 + kJoints], "-1.5");  // tau_0
+  EXPECT_EQ(command_row[3 + kJoints], "-1.5");  // tau_LF_HAA
+
+  const auto status = lines_of(dir_ / "run.status.csv");
+  ASSERT_EQ(status.size(), 11U);
+  EXPECT_EQ(status[0], "t_s,utime_us,tick,qp_status,qp_iterations,plan_LF,plan_RF,plan_LH,plan_RH,time_total_us");
+  EXPECT_THAT(status[2], StartsWith("2.600000,"));
+  EXPECT_THAT(cells(status[2])[5], "1");
+  EXPECT_THAT(cells(status[2])[6], "0");
+
+  // The walking command at robot time (the tick sampled just before it), held by steps,
+  // then a drop to zero one command timeout (0.25 s) after the last.
+  const auto request = lines_of(dir_ / "run.request.csv");
+  ASSERT_GE(request.size(), 3U);
+  EXPECT_EQ(request[0], "t_s,utime_us,requested_mode,vx,vy,yaw_rate");
+  const auto first = cells(request[1]);
+  EXPECT_NEAR(std::stod(first[0]), 3.0, 0.02);  // tick 1200
+  EXPECT_EQ(first[2], "3");
+  EXPECT_EQ(first[3], "0.2");
+  const auto last = cells(request.back());
+  EXPECT_NEAR(std::stod(last[0]), 3.25 + 0.25, 0.02);  // the last command near tick 1300, + 0.25 s
+  EXPECT_EQ(last[3], "0");
 
   const auto timing = lines_of(dir_ / "run.timing.csv");
   ASSERT_EQ(timing.size(), 3U);
@@ -181,9 +268,17 @@ TEST_F(LegdPlot, FiguresAndCsvOfALog) {
             "wakeup_latency_mean_us,wakeup_latency_p50_us,wakeup_latency_p90_us,"
             "wakeup_latency_p99_us,wakeup_latency_p999_us,wakeup_latency_max_us,overrun_count,"
             "missed_periods");
-  EXPECT_EQ(timing[2], "0.997500," + std::to_string(kStartUs + (kTicks - 1) * kPeriodUs) +
-                           ",200,200,2500,0,0,0,0,110,0,0,0,0,380,0,0,1,0");
+  EXPECT_EQ(timing[2], "3.000000," + std::to_string(kStartUs + (kTicks - 1) * kUtimePerTickUs) +
+                           ",1200,200,2500,0,0,0,0,110,0,0,0,0,380,0,0,1,0");
   EXPECT_FALSE(fs::exists(dir_ / "run.png"));
+}
+
+TEST_F(LegdPlot, RateGivenOnTheCommandLineWins) {
+  ASSERT_NO_FATAL_FAILURE(write_log());
+  const auto r = run_tool(LEGD_PLOT_EXE, {"--no-png", "--rate", "200", log_.string()});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("FIGURE log.period 0.005000 s\n"));
+  EXPECT_THAT(r.out, HasSubstr("FIGURE log.state.rate 200.0 Hz\n"));
 }
 
 TEST_F(LegdPlot, PngWhereGnuplotIsOnPath) {
@@ -201,8 +296,22 @@ TEST_F(LegdPlot, PngWhereGnuplotIsOnPath) {
   char magic[8] = {};
   in.read(magic, sizeof magic);
   EXPECT_EQ(std::string(magic, 8), std::string("\x89PNG\r\n\x1a\n", 8));
-  EXPECT_GT(fs::file_size(png), 10'000U);  // four panels, not an empty image
+  EXPECT_GT(fs::file_size(png), 30'000U);  // nine panels, not an empty image
   EXPECT_THAT(r.out, HasSubstr("wrote " + png.string()));
+  std::ifstream script_in(out_dir / "run.gnuplot");
+  const std::string script{std::istreambuf_iterator<char>(script_in), {}};
+  // Robot time on the x axis, the three mode phases shaded, a panel per leg with the
+  // joints' names, commanded and estimated velocity, contacts planned and estimated.
+  EXPECT_THAT(script, HasSubstr("set xlabel 'robot time [s]'"));
+  EXPECT_THAT(script, HasSubstr("set object 1 rect from 2.5000, graph 0 to 2.7500, graph 1"));
+  EXPECT_THAT(script, HasSubstr("set object 3 rect from 3.0000, graph 0 to 3.4975, graph 1"));
+  EXPECT_THAT(script, HasSubstr("'CONTROL' at 3.2488"));
+  for (const char* leg : {"LF torque", "RF torque", "LH torque", "RH torque"}) EXPECT_THAT(script, HasSubstr(leg));
+  EXPECT_THAT(script, HasSubstr("'tau_RH_KFE' with lines title 'RH_KFE'"));
+  EXPECT_THAT(script, HasSubstr("title 'vx command'"));
+  EXPECT_THAT(script, HasSubstr("title 'vx estimate'"));
+  EXPECT_THAT(script, HasSubstr("column('plan_LH')"));
+  EXPECT_THAT(script, HasSubstr("column('contact_LH')"));
 }
 
 TEST_F(LegdPlot, BadInput) {
@@ -212,10 +321,49 @@ TEST_F(LegdPlot, BadInput) {
   const auto none = run_tool(LEGD_PLOT_EXE, {});
   EXPECT_EQ(none.status, 2);
   EXPECT_THAT(none.err, HasSubstr("LOG is required"));
-  { std::ofstream(dir_ / "text.lcm") << "not an LCM log\n"; }
+  { std::ofstream(dir_ / "text.lcm") << "not an LCM log, but long enough for a header\n"; }
   const auto text = run_tool(LEGD_PLOT_EXE, {"--no-png", (dir_ / "text.lcm").string()});
   EXPECT_EQ(text.status, 1);  // the log is bad: a failure, not a usage error
-  EXPECT_THAT(text.err, HasSubstr("no LCM events in"));
+  EXPECT_THAT(text.err, HasSubstr("event 1 at byte 0: bad magic"));
+  EXPECT_THAT(text.err, HasSubstr("not an LCM log"));
+  { std::ofstream(dir_ / "empty.lcm"); }
+  const auto empty = run_tool(LEGD_PLOT_EXE, {"--no-png", (dir_ / "empty.lcm").string()});
+  EXPECT_EQ(empty.status, 1);
+  EXPECT_THAT(empty.err, HasSubstr("no LCM events in"));
+}
+
+// liblcm's own reader segfaults on a data length of 0x7fffffff; legd-plot reads with the
+// bounded reader: an error naming the event and exit 1, for every kind of damage.
+TEST_F(LegdPlot, TruncatedCorruptAndHostileLogsAreErrorsNotCrashes) {
+  ASSERT_NO_FATAL_FAILURE(write_log());
+  const auto bytes = log_bytes();
+  // The second event (the first robot_state_t) starts after the robot_info_t.
+  std::size_t second = 0;
+  {
+    const auto b = [&](std::size_t i) { return static_cast<std::uint8_t>(bytes[i]); };
+    const std::size_t channel = (b(20) << 24) | (b(21) << 16) | (b(22) << 8) | b(23);
+    const std::size_t data = (b(24) << 24) | (b(25) << 16) | (b(26) << 8) | b(27);
+    second = 28 + channel + data;
+  }
+  auto hostile = bytes;
+  hostile[second + 24] = 0x7f;
+  hostile[second + 25] = hostile[second + 26] = hostile[second + 27] = static_cast<char>(0xff);
+  auto truncated = bytes;
+  truncated.resize(bytes.size() - 7);
+  auto corrupt = bytes;
+  corrupt[second + 1] = 0;  // its magic
+  const std::pair<std::string, std::string> cases[] = {
+      {write_file("hostile.lcm", hostile).string(),
+       "event 2 at byte " + std::to_string(second) + ": channel length 10 and data length 2147483647"},
+      {write_file("truncated.lcm", truncated).string(), "(truncated or corrupt)"},
+      {write_file("corrupt.lcm", corrupt).string(), "event 2 at byte " + std::to_string(second) + ": bad magic"},
+  };
+  for (const auto& [file, message] : cases) {
+    const auto r = run_tool(LEGD_PLOT_EXE, {"--no-png", file});
+    EXPECT_EQ(r.status, 1) << file << ": " << r.err;  // not 139 (SIGSEGV)
+    EXPECT_THAT(r.err, HasSubstr("legd-plot: error: " + file));
+    EXPECT_THAT(r.err, HasSubstr(message));
+  }
 }
 
 }  // namespace
