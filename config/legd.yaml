@@ -74,7 +74,7 @@ loop:
   reply_deadline_us: 1500          # [us] after a tick's start, drive replies must be in
 
 controller:
-  plugin: libimpedance_qp.so       # shared object; a bare name is searched by dlopen
+  plugin: libimpedance_qp.so       # shared object; a bare name: the plugin directories, then dlopen
   config: ../controllers/impedance_qp/impedance_qp.yaml   # the plugin's own file (opaque here), optional
   update_budget_us: 1000           # [us] a plugin call taking longer is a fault (DAMPING at once)
 

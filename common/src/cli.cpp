@@ -47,7 +47,6 @@ class Formatter : public CLI::Formatter {
   Formatter() {
     column_width(30);
     label("SUBCOMMAND", "COMMAND");
-    label("Subcommands", "Commands");
   }
 
   std::string make_help(const CLI::App* app, std::string name, CLI::AppFormatMode mode) const override {
@@ -60,7 +59,11 @@ class Formatter : public CLI::Formatter {
     out << make_subcommands(app, mode);
     const std::string footer = make_footer(app);
     if (!footer.empty()) out << '\n' << footer;
-    return out.str();
+    std::string help = out.str();
+    // CLI11 heads the subcommands' list with their group's name.
+    const std::string heading = "\nSubcommands:\n";
+    if (const auto at = help.find(heading); at != std::string::npos) help.replace(at, heading.size(), "\nCommands:\n");
+    return help;
   }
 
   std::string make_description(const CLI::App* app) const override {
@@ -282,7 +285,10 @@ CLI::Validator mapping(char separator, std::string shape) {
 }
 
 CLI::Option* add_config(CLI::App& app, std::string& path) {
-  return app.add_option("--config", path, "the daemon's configuration (default " + path + ")")
+  return app.add_option("--config", path,
+                        "the daemon's configuration (default: " LEGD_INSTALL_FULL_CONFDIR
+                        "/legd.yaml for an installed program, config/legd.yaml of the source tree for one "
+                        "in a build tree)")
       ->type_name("FILE")
       ->check(existing_file());
 }

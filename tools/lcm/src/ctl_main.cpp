@@ -188,7 +188,7 @@ int run(int argc, char** argv) {
       ->check(legd::cli::real(-10, 10));
   legd::cli::add_duration(*walk_cmd, duration, "how long to repeat the velocity command")->required();
   legd::cli::add_footer(app, "Examples",
-                        "  legd-ctl --wait-mode control --timeout 60 stand\n"
+                        "  legd-ctl --wait-mode control --timeout 60 stand\n\n"
                         "  legd-ctl walk --vx 0.3 --yaw-rate 0.2 --duration 5\n");
   if (const auto status = legd::cli::parse(app, argc, argv)) return *status;
   const auto mode = command_mode(app.get_subcommands().front()->get_name());

@@ -127,7 +127,7 @@ int run(int argc, char** argv) {
       ->type_name("S")
       ->check(legd::cli::positive());
   legd::cli::add_footer(app, "Examples",
-                        "  legd-spy --channel 'LEGD_(STATE|TIMING)'\n"
+                        "  legd-spy --channel 'LEGD_(STATE|TIMING)'\n\n"
                         "  legd-spy --print LEGD_EVENT\n");
   if (const auto status = legd::cli::parse(app, argc, argv)) return *status;
   if (once) count = 1;

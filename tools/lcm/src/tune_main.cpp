@@ -127,7 +127,7 @@ int run(int argc, char** argv) {
       ->required()
       ->check(legd::cli::real(-1e300, 1e300));
   legd::cli::add_footer(app, "Examples",
-                        "  legd-tune list\n"
+                        "  legd-tune list\n\n"
                         "  legd-tune set controller/torso.kp_z 1500\n");
   if (const auto status = legd::cli::parse(app, argc, argv)) return *status;
   const std::string command = app.get_subcommands().front()->get_name();
