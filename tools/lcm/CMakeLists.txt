@@ -16,4 +16,7 @@ if(TARGET legd_lcmtypes)
   legd_add_executable(legd-ctl SOURCES src/ctl_main.cpp DEPS legd::lcm_tools legd::controller_api)
   legd_add_executable(legd-plot SOURCES src/plot_main.cpp src/plot_columns.cpp
                       DEPS legd::lcm_tools)
+
+  # legd-msgs.jar and legd-lcm-spy (lcm-spy with legd's types).
+  add_subdirectory(java)
 endif()

@@ -31,4 +31,7 @@ if(TARGET legd_lcm_tools)
                 LIBS legd_lcm_tools_test_support TIMEOUT 120 LABELS lcm lcm_tools)
   target_compile_definitions(test_lcm_tools_plot PRIVATE ${legd_lcm_tool_exes})
   add_dependencies(test_lcm_tools_plot legd-plot)
+
+  # lcm-spy's view of legd's types (legd-msgs.jar), headless.
+  add_subdirectory(java)
 endif()
