@@ -8,3 +8,6 @@ endforeach()
 
 # The command-line convention of every program (docs/cli.md).
 add_subdirectory(cli)
+
+# The installed package: the .deb, its unit, its daemon, the plugin SDK (tests/install).
+add_subdirectory(install)

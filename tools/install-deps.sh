@@ -19,6 +19,11 @@ packages=(
   can-utils
   user-mode-linux kmod iproute2
   gnuplot-nox
+  # packaging (issue 13): the .deb (dpkg-shlibdeps: dpkg-dev, file), man pages, the unit's
+  # checks (systemd-analyze, systemd-sysusers; man for Documentation=)
+  dpkg-dev file help2man man-db systemd
+  # legd-lcm-spy: Java classes of legd's types (javac), lcm-spy's own jar and its charts
+  default-jdk-headless liblcm-java libjchart2d-java
 )
 
 missing=()
