@@ -7,7 +7,7 @@
 if(TARGET legd_lcmtypes)
   legd_add_library(lcm_tools STATIC
     SOURCES src/cli.cpp src/names.cpp src/summary.cpp src/fields.cpp
-            src/messages.cpp src/session.cpp src/log_reader.cpp
+            src/messages.cpp src/session.cpp src/log_reader.cpp src/progress.cpp
     DEPS legd::lcmtypes legd::cli)
 
   legd_add_executable(legd-spy SOURCES src/spy_main.cpp DEPS legd::lcm_tools)

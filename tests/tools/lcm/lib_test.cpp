@@ -5,6 +5,7 @@
 
 #include <legd/lcm_tools/messages.hpp>
 #include <legd/lcm_tools/names.hpp>
+#include <legd/lcm_tools/progress.hpp>
 #include <legd/lcm_tools/summary.hpp>
 
 #include <legd/lcm/defaults.hpp>
@@ -138,6 +139,40 @@ TEST(LcmToolsSummary, DumpHasEveryField) {
   EXPECT_EQ(out.str(),
             "utime: 0\ntick: 5\nnum_joints: 2\nmode: [3 0] (TORQUE OFF)\ntau: [1.5 -2]\n"
             "q: [0.1 0.2]\ndq: [0 0]\nkp: [10 20]\nkd: [1 2]\n");
+}
+
+}  // namespace
+
+namespace {
+
+legd_msgs::robot_state_t progress_state(std::int64_t tick, std::int8_t mode, double x, double y) {
+  legd_msgs::robot_state_t s{};
+  s.tick = tick;
+  s.daemon_mode = mode;
+  s.base_valid = 1;
+  s.base_position[0] = x;
+  s.base_position[1] = y;
+  return s;
+}
+
+TEST(LcmToolsProgress, RobotTimeModeDistanceSinceControlAndTickRate) {
+  legd::lcm_tools::ProgressMeter meter;
+  EXPECT_EQ(meter.line(0.0), std::nullopt);  // nothing heard yet
+  meter.on_state(progress_state(400, 1, 0.10, 0.0));
+  EXPECT_EQ(meter.line(10.0), "progress: robot 1.00 s, DAMPING, x 0.100 m, moved 0.000 m");
+  meter.on_state(progress_state(1300, 3, 0.20, 0.0));  // CONTROL begins at x 0.2
+  meter.on_state(progress_state(1400, 3, 0.50, 0.40));
+  // 1000 ticks in 10 s of wall clock (a lock-step run): 100 ticks/s, robot time 3.5 s.
+  EXPECT_EQ(meter.line(20.0), "progress: robot 3.50 s, CONTROL, x 0.500 m, moved 0.500 m, 100 ticks/s");
+  legd_msgs::loop_timing_t timing{};
+  timing.period_target_us = 5000;  // a 200 Hz daemon
+  meter.on_timing(timing);
+  meter.on_state(progress_state(1600, 4, 0.50, 0.40));
+  EXPECT_EQ(meter.line(22.0), "progress: robot 8.00 s, SIT_DOWN, x 0.500 m, moved 0.500 m, 100 ticks/s");
+  auto invalid = progress_state(1700, 1, 0.0, 0.0);
+  invalid.base_valid = 0;
+  meter.on_state(invalid);
+  EXPECT_EQ(meter.line(23.0), "progress: robot 8.50 s, DAMPING, x -, 100 ticks/s");
 }
 
 }  // namespace

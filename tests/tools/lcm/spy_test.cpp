@@ -188,6 +188,27 @@ TEST_F(LegdSpy, PrintDumpsOneChannelFieldByField) {
   EXPECT_THAT(r.out, HasSubstr("\n  foot_contact_probability: [0 0 0 0]\n"));
 }
 
+// --progress: a line per interval from the latest robot_state_t (robot time from its
+// tick at 400 Hz, the mode, x, moved since CONTROL began), no table until the end; the
+// malformed states published with the good ones change nothing.
+TEST_F(LegdSpy, ProgressPrintsALinePerIntervalFromTheStates) {
+  Child spy(LEGD_SPY_EXE, {"--progress", "0.4", "--duration", "2.2", "--channel", "LEGD_(STATE|TIMING)"});
+  state_.base_position[0] = 0.7;
+  publish_for(std::chrono::milliseconds(2000));
+  const auto r = spy.finish(kBound);
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  std::istringstream lines(r.out);
+  int progress = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (line.rfind("progress: ", 0) != 0) continue;
+    ++progress;
+    EXPECT_THAT(line, StartsWith("progress: robot 10.00 s, CONTROL, x 0.700 m, moved 0.000 m")) << line;
+  }
+  EXPECT_GE(progress, 3) << r.out;
+  EXPECT_EQ(r.out.find("legd-spy  LEGD_"), std::string::npos) << "a table block before the end";
+  EXPECT_EQ(last_table(r.out).size(), 2U);  // the final table
+}
+
 TEST_F(LegdSpy, OnlyTheChosenChannels) {
   Child spy(LEGD_SPY_EXE, {"--channel", "LEGD_TIM.*", "--duration", "1.5"});
   publish_for(std::chrono::milliseconds(1200));

@@ -7,9 +7,13 @@
 #include "legd/lcm_tools/cli.hpp"
 #include "legd/lcm_tools/clock.hpp"
 #include "legd/lcm_tools/messages.hpp"
+#include "legd/lcm_tools/progress.hpp"
 #include "legd/lcm_tools/session.hpp"
 
+#include <legd/lcm/decode.hpp>
 #include <legd/lcm/defaults.hpp>
+#include <legd_msgs/loop_timing_t.hpp>
+#include <legd_msgs/robot_state_t.hpp>
 
 #include <sys/ioctl.h>
 #include <unistd.h>
@@ -107,6 +111,7 @@ int run(int argc, char** argv) {
   std::uint64_t count = 0;
   double duration = 0.0;
   double interval = 1.0;
+  double progress = 0.0;
   CLI::App app;
   legd::cli::setup(app, "legd-spy",
                    "Live view of the legd LCM channels: per channel the message rate, count, bytes, decode "
@@ -126,9 +131,17 @@ int run(int argc, char** argv) {
   app.add_option("--interval", interval, "refresh the view every S seconds (default 1)")
       ->type_name("S")
       ->check(legd::cli::positive());
+  auto* progress_option =
+      app.add_option("--progress", progress,
+                     "instead of the table, one line every S seconds: robot time, the daemon's mode, the base's "
+                     "x and how far it moved since CONTROL began, ticks per second")
+          ->type_name("S")
+          ->check(legd::cli::positive());
+  app.get_option("--print")->excludes(progress_option);
   legd::cli::add_footer(app, "Examples",
                         "  legd-spy --channel 'LEGD_(STATE|TIMING)'\n\n"
-                        "  legd-spy --print LEGD_EVENT\n");
+                        "  legd-spy --print LEGD_EVENT\n\n"
+                        "  legd-spy --progress 5\n");
   if (const auto status = legd::cli::parse(app, argc, argv)) return *status;
   if (once) count = 1;
 
@@ -136,15 +149,28 @@ int run(int argc, char** argv) {
   const auto lcm = open_lcm(url);
   const double start = monotonic_s();
   Spy spy(print_channel, start);
+  ProgressMeter meter;
   std::uint64_t counted = 0;
-  RawSubscription subscription(*lcm, channel,
-                               [&](const lcm::ReceiveBuffer& buffer, const std::string& name) {
-                                 counted += spy.on_message(buffer, name) ? 1 : 0;
-                               });
+  RawSubscription subscription(*lcm, channel, [&](const lcm::ReceiveBuffer& buffer, const std::string& name) {
+    counted += spy.on_message(buffer, name) ? 1 : 0;
+    if (progress <= 0.0) return;
+    if (name == legd::msgs::channel::kState) {
+      legd_msgs::robot_state_t state{};
+      if (legd::msgs::try_decode(buffer.data, buffer.data_size, state)) meter.on_state(state);
+    } else if (name == legd::msgs::channel::kTiming) {
+      legd_msgs::loop_timing_t timing{};
+      if (legd::msgs::try_decode(buffer.data, buffer.data_size, timing)) meter.on_timing(timing);
+    }
+  });
+  if (progress > 0.0) interval = progress;
 
   // The live view: redrawn in place on a terminal, one block per interval otherwise;
-  // none while --print dumps messages. The final table always ends the output.
-  const bool live = print_channel.empty();
+  // none while --print dumps messages; a line per interval with --progress. The final
+  // table always ends the output.
+  const bool live = print_channel.empty() && progress <= 0.0;
+  const auto progress_line = [&] {
+    if (const auto text = meter.line(monotonic_s())) std::cout << *text << '\n' << std::flush;
+  };
   const bool terminal = isatty(STDOUT_FILENO) == 1;
   const double end = duration > 0.0 ? start + duration : start + 1e12;
   bool reached = false;
@@ -152,6 +178,7 @@ int run(int argc, char** argv) {
     const double slice_end = std::min(end, monotonic_s() + interval);
     reached = handle_until(*lcm, slice_end, [&] { return count > 0 && counted >= count; });
     if (reached) break;
+    if (progress > 0.0 && !stop_requested() && monotonic_s() < end) progress_line();
     if (live && !stop_requested() && monotonic_s() < end) {
       const double now = monotonic_s();
       if (terminal) std::cout << "\033[H\033[2J";
@@ -160,6 +187,7 @@ int run(int argc, char** argv) {
                 << std::flush;
     }
   }
+  if (progress > 0.0) progress_line();
   if (!live) std::cout << '\n';
   std::cout << spy.table(monotonic_s(), 0) << std::flush;
   if (count > 0 && !reached) {
