@@ -20,8 +20,11 @@ add_test(NAME vcan_run_native_mode
 # A hung command is killed after --timeout, with exit status 124.
 add_test(NAME vcan_run_times_out
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan_run_timeout_test.sh ${LEGD_VCAN_RUN})
+# Output streams while the command runs; a process left behind does not hold vcan-run.
+add_test(NAME vcan_run_streams_output
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan_run_stream_test.sh ${LEGD_VCAN_RUN})
 set_tests_properties(vcan_run_makes_interfaces vcan_run_carries_status vcan_run_native_mode
-                     vcan_run_times_out
+                     vcan_run_times_out vcan_run_streams_output
                      PROPERTIES LABELS vcan TIMEOUT 300)
 
 # legd's CAN protocol, the drive-side watchdog model and the in-memory bus: any host.
