@@ -152,6 +152,20 @@ TEST_F(LegdCtl, WaitModeTimesOutWithStatus1) {
   EXPECT_THAT(r.err, HasSubstr("daemon mode not CONTROL within 0.5 s (last seen: DAMPING)"));
 }
 
+// A request lost on the way (UDP; or refused as stale by a loaded daemon) goes out again
+// while legd-ctl waits: same request_id, a fresh utime, and the mode is reached.
+TEST_F(LegdCtl, WaitModeSendsAgainWhatWasLost) {
+  daemon_->lose_modes = 1;
+  const auto r = ctl({"--wait-mode", "stand_up", "--timeout", "5", "stand"});
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("daemon mode STAND_UP"));
+  EXPECT_THAT(r.out, HasSubstr("STAND_UP sent 2 times"));
+  const auto modes = daemon_->modes();
+  ASSERT_EQ(modes.size(), 2U);
+  EXPECT_EQ(modes[0].request_id, modes[1].request_id);
+  EXPECT_GT(modes[1].utime, modes[0].utime);
+}
+
 TEST_F(LegdCtl, BadInputIsAUsageErrorAndSendsNothing) {
   expect_usage_errors(
       LEGD_CTL_EXE,

@@ -2,7 +2,8 @@
 // LEGD_MODE (utime = CLOCK_MONOTONIC us, one request_id per invocation). `walk`
 // repeats MODE_CONTROL with the velocities at 20 Hz for --duration, then sends zero
 // velocity (also on Ctrl-C). --wait-mode waits for robot_state_t.daemon_mode and prints
-// the LEGD_EVENT events that quote the request_id. Usage: tools/lcm/README.md.
+// the LEGD_EVENT events that quote the request_id; while it waits, a request that no
+// event answered goes out again every second (LCM is UDP). Usage: tools/lcm/README.md.
 //
 // Exit status (docs/cli.md): 0 sent (and the mode was reached), 1 --wait-mode timed out
 // or LCM failed, 2 usage error.
@@ -38,6 +39,7 @@ namespace ch = legd::msgs::channel;
 using Mode = legd_msgs::mode_command_t;
 
 constexpr double kWalkPeriodS = 0.05;  // 20 Hz
+constexpr double kResendS = 1.0;       // --wait-mode: a request not yet answered goes again
 
 std::optional<std::int8_t> command_mode(const std::string& command) {
   if (command == "damp") return Mode::MODE_DAMPING;
@@ -76,6 +78,9 @@ class ModeWatch {
                 [this](const lcm::ReceiveBuffer& b, const std::string&) { on_event(b); }) {}
 
   [[nodiscard]] bool reached() const { return reached_; }
+  /// An event quoting the request said what became of it (accepted or refused), other
+  /// than a refusal that a fresh copy would overcome (stale, from the future, queue full).
+  [[nodiscard]] bool answered() const { return answered_; }
   [[nodiscard]] std::string last_seen() const {
     return last_mode_ ? mode_name(*last_mode_) : std::string("no robot_state_t received");
   }
@@ -97,6 +102,8 @@ class ModeWatch {
     legd_msgs::event_t event{};
     if (!legd::msgs::try_decode(buffer.data, buffer.data_size, event)) return;
     if (!quotes_id(event.text, request_id_)) return;
+    // 402 stale, 403 from the future, 411 queue full (docs/daemon.md): worth sending again.
+    if (event.code != 402 && event.code != 403 && event.code != 411) answered_ = true;
     std::printf("event %s\n", summary(event).c_str());
     std::fflush(stdout);
   }
@@ -105,6 +112,7 @@ class ModeWatch {
   std::int64_t request_id_;
   std::int64_t since_us_;
   bool reached_ = false;
+  bool answered_ = false;
   std::optional<std::int8_t> last_mode_;
   RawSubscription states_;
   RawSubscription events_;
@@ -252,8 +260,21 @@ int run(int argc, char** argv) {
   std::fflush(stdout);
   if (!watch) return legd::cli::kExitOk;
 
-  const bool reached =
-      handle_until(*lcm, monotonic_s() + timeout, [&] { return watch->reached(); });
+  // LCM is UDP, and a loaded daemon may take a request too late (stale): until the mode
+  // is reached or an event says what became of the request, it goes out again every
+  // second, same request_id, fresh utime (a mode request repeated is harmless: "already").
+  const double deadline = monotonic_s() + timeout;
+  bool reached = false;
+  int sent = 1;
+  while (!stop_requested()) {
+    reached = handle_until(*lcm, std::min(deadline, monotonic_s() + kResendS), [&] { return watch->reached(); });
+    if (reached || monotonic_s() >= deadline) break;
+    if (!walk && !watch->answered()) {
+      send(0.0, 0.0, 0.0);
+      ++sent;
+    }
+  }
+  if (sent > 1) std::printf("%s sent %d times\n", mode_name(*mode).c_str(), sent);
   if (!reached) {
     std::fprintf(stderr, "legd-ctl: daemon mode not %s within %g s (last seen: %s)\n",
                  mode_name(*wanted).c_str(), timeout, watch->last_seen().c_str());

@@ -142,6 +142,10 @@ void FakeDaemon::on_mode(const lcm::ReceiveBuffer* buffer, const std::string&) {
   if (!legd::msgs::try_decode(buffer->data, buffer->data_size, request)) return;
   std::lock_guard lock(mutex_);
   modes_.push_back(request);
+  if (lose_modes > 0) {
+    --lose_modes;
+    return;
+  }
   if (!follow_modes || request.requested_mode == mode_) return;
   mode_ = request.requested_mode;
   legd_msgs::event_t event{};

@@ -46,6 +46,8 @@ class FakeDaemon {
   std::atomic<bool> silent{false};  ///< answer no parameter request at all
   /// Mode requests it follows; a request for another mode is ignored (no state change).
   std::atomic<bool> follow_modes{true};
+  /// The next N mode requests are recorded but otherwise ignored, as if lost on the way.
+  std::atomic<int> lose_modes{0};
 
   std::vector<legd_msgs::param_get_t> gets() const;
   std::vector<legd_msgs::param_set_t> sets() const;
