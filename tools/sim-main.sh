@@ -8,8 +8,9 @@
 # protocol) on vcan0-3, the legd daemon with impedance_qp and the estimator, lcm-logger,
 # and legd-ctl as the operator: the robot stands up from lying, walks about a metre and
 # sits down (tools/sim-mission.sh). Prints the run's FIGURE lines; leaves the LCM log,
-# CSVs and a PNG in BUILD_DIR/run-<time>/. Inside user-mode Linux the daemon is paced by
-# the robot (--lockstep): a few minutes for the whole mission.
+# CSVs and a PNG in BUILD_DIR/run-<time>/ and a summary naming them. Progress lines at
+# least every 5 s while it runs, out of user-mode Linux as they come (tools/vcan-run).
+# Inside user-mode Linux the daemon is paced by the robot (--lockstep): a few minutes.
 set -euo pipefail
 
 usage() {
@@ -70,4 +71,10 @@ build_dir=$(cd "$build_arg" && pwd)
 root=$(cd "$(dirname "$0")/.." && pwd)
 out=$build_dir/run-$(date +%Y%m%d-%H%M%S)
 echo "legd main job: daemon + simulated robot over vcan; outputs in $out"
-"$root/tools/vcan-run" -n 4 --timeout 1800 -- "$root/tools/sim-mission.sh" "$build_dir" "$out" "$walk_m" "$vx"
+rc=0
+LEGD_MISSION_REPORT=host "$root/tools/vcan-run" -n 4 --timeout 1800 -- \
+  "$root/tools/sim-mission.sh" "$build_dir" "$out" "$walk_m" "$vx" || rc=$?
+# The plot and the summary on the host (gnuplot inside user-mode Linux took minutes).
+[ -d "$out" ] || exit "$rc"
+"$root/tools/mission-report.sh" "$build_dir" "$out" || [ "$rc" -ne 0 ] || rc=1
+exit "$rc"

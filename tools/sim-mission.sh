@@ -3,7 +3,11 @@
 # and loopback LCM exist). legd-sim answers on the buses, legd drives it, lcm-logger
 # records every LCM message, legd-ctl is the operator:
 #   damp -> stand (STAND_UP from lying, then CONTROL) -> walk -> stand still -> sit -> off
-# Prints the daemon's and the simulator's FIGURE lines, then the mission's own.
+# While it runs, a progress line at least every 5 s (legd-spy --progress: robot time, the
+# daemon's mode, x and distance moved since CONTROL began, ticks per second) and a line
+# per step, on stderr. At the end the daemon's, the simulator's and the mission's FIGURE
+# lines, then tools/mission-report.sh: legd-plot's and a summary with the paths of the
+# log, the CSVs and the plot (LEGD_MISSION_REPORT=host leaves that to the caller).
 #
 #   tools/sim-mission.sh BUILD_DIR OUT_DIR [WALK_METRES] [VX]
 #
@@ -19,7 +23,8 @@ walk_m=${3:-1.0}
 vx=${4:-0.1}
 src=$(cd "$(dirname "$0")/.." && pwd)
 mkdir -p "$out"
-log() { printf 'sim-mission: %s\n' "$*" >&2; }
+started=$SECONDS
+log() { printf 'sim-mission: [%4d s] %s\n' "$((SECONDS - started))" "$*" >&2; }
 
 ctl=$build/tools/lcm/legd-ctl
 spy=$build/tools/lcm/legd-spy
@@ -30,16 +35,16 @@ if grep -q 'UML' /proc/cpuinfo 2>/dev/null; then
   pace=(--lockstep 2000)
   log "inside user-mode Linux: the daemon is paced by the simulated robot (--lockstep)"
 fi
-plot=$build/tools/lcm/legd-plot
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; wait 2>/dev/null; }
 trap cleanup EXIT
 
+log "starting legd-sim (the simulated robot, lying) on vcan0-3"
 "$build/tools/sim_can/legd-sim" --config "$src/config/legd.yaml" --iface-prefix vcan --start lying \
   >"$out/sim.out" 2>"$out/sim.err" &
 sim=$!
 pids+=("$sim")
-for _ in $(seq 100); do grep -q 'legd-sim: ready' "$out/sim.err" && break; sleep 0.1; done
+for _ in $(seq 300); do grep -q 'legd-sim: ready' "$out/sim.err" && break; sleep 0.1; done
 grep -q 'legd-sim: ready' "$out/sim.err" || { log "legd-sim did not start:"; cat "$out/sim.err" >&2; exit 1; }
 
 rm -f "$out/legd.lcmlog"
@@ -47,11 +52,26 @@ lcm-logger --quiet "$out/legd.lcmlog" >"$out/logger.out" 2>&1 &
 logger=$!
 pids+=("$logger")
 
-"$build/daemon/app/legd" --allow-root --config "$src/config/legd.yaml" --iface-prefix vcan \
-  --plugin "$build/controllers/impedance_qp/libimpedance_qp.so" --development-run "${pace[@]}" \
+log "starting the legd daemon (impedance_qp, the estimator)"
+legd_args=()
+# legd refuses to run as root without --allow-root (docs/cli.md): the guest runs as root.
+[ "$(id -u)" -ne 0 ] || legd_args+=(--allow-root)
+"$build/daemon/app/legd" --config "$src/config/legd.yaml" --iface-prefix vcan \
+  --plugin "$build/controllers/impedance_qp/libimpedance_qp.so" --development-run "${pace[@]}" "${legd_args[@]}" \
   >"$out/legd.out" 2>"$out/legd.err" &
 legd=$!
 pids+=("$legd")
+
+# Progress: one long-running legd-spy (a process start costs seconds in user-mode Linux),
+# a line every 5 s to stderr and to progress.log, which the walk below reads too.
+: >"$out/progress.log"
+exec 3>&2  # the reader below logs here (its own stderr is legd-spy's: /dev/null)
+"$spy" --channel 'LEGD_(STATE|TIMING)' --progress 5 2>/dev/null > >(
+  while IFS= read -r line; do
+    case $line in progress:*) echo "$line" >>"$out/progress.log"; log "$line" 2>&3 ;; esac
+  done) &
+progress=$!
+pids+=("$progress")
 
 status=0
 step() {  # step NAME CTL-ARGS...
@@ -62,24 +82,20 @@ step() {  # step NAME CTL-ARGS...
     log "$name failed"; tail -n 20 "$out/ctl.out" >&2; status=1; return 1
   fi
 }
-state_field() {  # FIELD: its line from one robot_state_t, as legd-spy prints it
-  # (awk reads to the end: an early-exiting grep would kill legd-spy with SIGPIPE, which
-  # pipefail reports as a failure)
-  "$spy" --channel LEGD_STATE --print LEGD_STATE --once --duration 5 2>/dev/null |
-    awk -v f="$1:" '$1 == f && !done { print; done = 1 }'
+last_progress() { tail -n 1 "$out/progress.log"; }
+base_x() {  # the daemon's estimate of the base x [m], from the latest progress line
+  last_progress | sed -n 's/.*, x \([-0-9.]*\) m.*/\1/p'
 }
-base_x() {  # the daemon's estimate of the base x [m]
-  state_field base_position | sed 's/.*\[\([^] ]*\).*/\1/'
-}
-in_control() {  # the daemon still in CONTROL (daemon_mode 3)
-  [[ $(state_field daemon_mode) == *"(CONTROL)"* ]]
+in_control() {  # the daemon still in CONTROL, by the latest progress line
+  [[ $(last_progress) == *", CONTROL, "* ]]
 }
 walk() {  # one continuous walk command until the estimate moved walk_m (stop-and-go
   # would ask the gait to stop mid-stride, which is not what this mission is about)
   local x0 x polls=0 ctl_pid
+  sleep 5  # a progress line from CONTROL
   x0=$(base_x)
-  [ -n "$x0" ] || { log "no robot_state_t on LEGD_STATE"; return 1; }
-  log "walking from x = $x0 m until $walk_m m further"
+  [ -n "$x0" ] || { log "no robot_state_t on LEGD_STATE (progress: $(last_progress))"; return 1; }
+  log "walking at $vx m/s from x = $x0 m until $walk_m m further"
   "$ctl" walk --duration 3600 --vx "$vx" >>"$out/ctl.out" 2>&1 &
   ctl_pid=$!
   while :; do
@@ -87,12 +103,11 @@ walk() {  # one continuous walk command until the estimate moved walk_m (stop-an
     in_control || { log "the daemon left CONTROL while walking:"; grep -a 'fault' "$out/legd.err" >&2; kill -INT "$ctl_pid"; wait "$ctl_pid"; return 1; }
     x=$(base_x)
     polls=$((polls + 1))
-    log "x = $x m"
     awk -v a="$x" -v b="$x0" -v d="$walk_m" 'BEGIN { exit !(a - b >= d) }' && break
-    [ "$polls" -lt 300 ] || { log "did not walk $walk_m m in 300 polls"; kill -INT "$ctl_pid"; wait "$ctl_pid"; return 1; }
+    [ "$polls" -lt 900 ] || { log "did not walk $walk_m m in 900 polls"; kill -INT "$ctl_pid"; wait "$ctl_pid"; return 1; }
   done
   kill -INT "$ctl_pid"; wait "$ctl_pid"  # legd-ctl sends zero velocity on Ctrl-C
-  echo "FIGURE mission.walk_distance_estimate $(awk -v a="$x" -v b="$x0" 'BEGIN { printf "%.3f", a - b }') m"
+  walked=$(awk -v a="$x" -v b="$x0" 'BEGIN { printf "%.3f", a - b }')
 }
 tune=$build/tools/lcm/legd-tune
 refusals() {  # LEGD_MISSION_CHECKS=1: bad requests are refused with their reason, loop undisturbed
@@ -114,6 +129,7 @@ refusals() {  # LEGD_MISSION_CHECKS=1: bad requests are refused with their reaso
 # takes seconds).
 for _ in $(seq 600); do grep -q 'running at' "$out/legd.err" 2>/dev/null && break; sleep 0.1; done
 sleep 1
+walked=0
 step damp --wait-mode damping --timeout 10 damp &&
   step stand --wait-mode control --timeout 60 stand &&
   refusals &&
@@ -124,15 +140,21 @@ sleep 1
 kill -TERM "$legd"; wait "$legd"; legd_rc=$?
 kill -TERM "$sim"; wait "$sim"
 kill -TERM "$logger"; wait "$logger" 2>/dev/null
+kill -INT "$progress"; wait "$progress" 2>/dev/null
 pids=()
 cat "$out/legd.out"
 grep '^FIGURE' "$out/sim.out"
 [ "$legd_rc" -eq 0 ] || { log "legd exited with $legd_rc:"; tail -n 30 "$out/legd.err" >&2; status=1; }
 if grep -q 'fault:' "$out/ctl.out"; then log "the daemon reported a fault:"; grep 'fault:' "$out/ctl.out" >&2; status=1; fi
-if [ -x "$plot" ] && [ -s "$out/legd.lcmlog" ]; then
-  "$plot" --output-dir "$out" "$out/legd.lcmlog" >"$out/plot.out" 2>&1 || log "legd-plot failed (see $out/plot.out)"
-  grep '^FIGURE' "$out/plot.out"
+{
+  echo "FIGURE mission.ok $((1 - status)) bool"
+  echo "FIGURE mission.walk_distance_estimate ${walked} m"
+  echo "FIGURE mission.wall_time $((SECONDS - started)) s"
+} >"$out/mission.figures"
+cat "$out/mission.figures"
+# The plot and the summary: here, or on the host after the guest (LEGD_MISSION_REPORT=host,
+# tools/sim-main.sh), where gnuplot takes seconds instead of minutes.
+if [ "${LEGD_MISSION_REPORT:-here}" != host ]; then
+  "$src/tools/mission-report.sh" "$build" "$out" || status=1
 fi
-echo "FIGURE mission.ok $((1 - status)) bool"
-log "outputs in $out (legd.lcmlog, legd.err, sim.out, ctl.out, legd.*.csv, legd.png)"
 exit "$status"
