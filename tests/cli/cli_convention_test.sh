@@ -71,6 +71,17 @@ while IFS='|' read -r prog expect args; do
   fi
 done <"$cases"
 
+# legd as root without --allow-root: a refusal (1, a failure, not a usage error) that says
+# what to do instead, before it opens anything (docs/cli.md, "The daemon and root").
+if [ "$(id -u)" -eq 0 ] && [ -n "${path[legd]:-}" ]; then
+  checks=$((checks + 1))
+  run legd --duration 1
+  if [ "$rc" -ne 1 ]; then fail "legd as root without --allow-root exited $rc (want 1): $err"
+  elif [[ $err != "legd: error: refusing to run as root"*"--allow-root"* ]]; then fail "legd as root: $err"
+  else echo "ok: legd as root without --allow-root -> 1: ${err:0:60}..."
+  fi
+fi
+
 echo "FIGURE cli.programs $(echo "$names" | wc -w) count"
 echo "FIGURE cli.checks $checks count"
 echo "FIGURE cli.failures $failures count"

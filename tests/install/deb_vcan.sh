@@ -19,8 +19,8 @@ source "$src/tests/daemon/vcan/lib.sh"
 unset LEGD_SOURCE_DIR LEGD_PLUGIN_PATH  # nothing from the source tree
 bin=$root/usr/bin
 legd_args=(--iface-prefix vcan --development-run --lockstep 2000)
-# The refusal to run as root (issue 14) has a switch: pass it where legd has it.
-"$bin/legd" --help | grep -q -- '--allow-root' && legd_args+=(--allow-root)
+# legd refuses to run as root without --allow-root (docs/cli.md); the guest runs as root.
+[ "$(id -u)" -ne 0 ] || legd_args+=(--allow-root)
 figure() { awk -v n="$1" '$1 == "FIGURE" && $2 == n { print $3 }' "$2"; }
 
 start_sim() {  # NAME

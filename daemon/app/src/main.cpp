@@ -170,7 +170,7 @@ int main(int argc, char** argv) {
   using namespace legd;
   if (::geteuid() == 0 && !o.allow_root) {
     std::fprintf(stderr,
-                 "legd: refusing to run as root: a daemon that commands motors runs as its own user "
+                 "legd: error: refusing to run as root: a daemon that commands motors runs as its own user "
                  "(systemd/legd.service: User=legd with CAP_SYS_NICE, CAP_IPC_LOCK); --allow-root overrides\n");
     return 1;
   }

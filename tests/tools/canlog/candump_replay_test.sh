@@ -23,8 +23,8 @@ ticks=700
 legd_args=(--config "$src/config/legd.yaml" --iface-prefix vcan --development-run --lockstep 2000
            --plugin "$build/controllers/impedance_qp/libimpedance_qp.so"
            --requests "$src/tests/daemon/vcan/stand_up.requests" --ticks "$ticks")
-# The refusal to run as root (issue 14) has a switch: pass it where legd has it.
-"$build/daemon/app/legd" --help | grep -q -- '--allow-root' && legd_args+=(--allow-root)
+# legd refuses to run as root without --allow-root (docs/cli.md); the guest runs as root.
+[ "$(id -u)" -ne 0 ] || legd_args+=(--allow-root)
 all_frames=(vcan0,0:0,#FFFFFFFF vcan1,0:0,#FFFFFFFF vcan2,0:0,#FFFFFFFF vcan3,0:0,#FFFFFFFF)
 start_candump() {  # FILE: candump -L on vcan0-3, waiting until it hears
   # Above the daemon's priority and with a large queue (-r): a lock-step daemon hardly
