@@ -44,7 +44,8 @@ legd_scenario_cli_test(sweep_known_failure EXIT 1 ARGS ${files}/sweep_known_fail
 if(TARGET test_plugin_joint_pd)
   legd_scenario_cli_test(other_plugin EXIT 1
     ARGS ${files}/other_plugin.yaml --plugin $<TARGET_FILE:test_plugin_joint_pd> ${out}
-    MATCH "plugin joint_pd" "FAIL kz_ez: cannot be computed: kz_ez needs the plugin parameter torso.kp_z, which plugin 'joint_pd' does not declare"
+    MATCH "plugin joint_pd" "note: compensation\\[0\\]: plugin 'joint_pd' has no parameter 'compensation.enabled': nothing to switch off"
+          "FAIL kz_ez: cannot be computed: kz_ez needs the plugin parameter torso.kp_z, which plugin 'joint_pd' does not declare"
           "FIGURE other_plugin.fall 0 bool" "FIGURE other_plugin.qp_failures 0 ticks" "FAIL other_plugin\n")
   legd_scenario_cli_test(other_plugin_compensation EXIT 1
     ARGS ${files}/other_plugin_compensation.yaml --plugin $<TARGET_FILE:test_plugin_joint_pd> ${out}

@@ -109,10 +109,16 @@ RunResult run(const Scenario& sc, const RunOptions& opt) {
     const auto r = ctrl->set_param(name, value);
     if (!r.ok()) throw std::runtime_error(sc.file + ": controller_params: plugin '" + plugin + "': " + r.reason);
   }
+  std::vector<ParamEvent> param_events;  // those the plugin can take
   for (const auto& p : sc.params) {
-    if (!ctrl->find_param(p.name))
+    if (ctrl->find_param(p.name)) {
+      param_events.push_back(p);
+    } else if (p.skip_if_absent) {
+      note(p.where + ": plugin '" + plugin + "' has no parameter '" + p.name + "': nothing to switch off");
+    } else {
       throw std::runtime_error(sc.file + ": " + p.where + ": plugin '" + plugin + "' has no parameter '" + p.name +
                                "'");
+    }
   }
   result.context.plugin = plugin;
   result.plugin_version = ctrl->plugin().version();
@@ -144,7 +150,7 @@ RunResult run(const Scenario& sc, const RunOptions& opt) {
   auto commands = pending(sc.commands);
   auto pushes = pending(sc.pushes);
   auto payloads = pending(sc.payloads);
-  auto params = pending(sc.params);
+  auto params = pending(param_events);
   FootEvents feet;
   const CommandEvent* command = nullptr;
   std::vector<const CommandEvent*> clamp_noted;

@@ -224,6 +224,7 @@ Scenario parse_scenario(const Value& root, const fs::path& source_root, bool all
           keys = read_trigger_keys(cm);
           p.name = "compensation.enabled";
           p.value = cm.required("enabled").as_bool() ? 1.0 : 0.0;
+          p.skip_if_absent = p.value == 0.0;
           p.where = c.path();
         });
         p.at = make_trigger(keys, c);

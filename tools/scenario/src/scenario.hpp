@@ -71,6 +71,9 @@ struct ParamEvent {
   std::string name;
   double value = 0.0;
   std::string where;  ///< key path in the file, for messages
+  /// Compensation switched off: a plugin without the parameter has nothing to switch
+  /// off, so the event is skipped (and noted) instead of refused.
+  bool skip_if_absent = false;
 };
 
 /// A figure computed over [from, to] (to = end of the run when infinite).

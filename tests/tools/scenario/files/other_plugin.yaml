@@ -1,7 +1,8 @@
 # legd-scenario hosting a plugin other than impedance_qp (tests/tools/scenario,
 # other_plugin): test_plugin_joint_pd stands on a joint-impedance hold with the
 # estimator's state. It has no torso.kp_z: K_d,z e_z cannot be computed, and the runner
-# must say so (its criterion fails) while everything else is measured.
+# must say so (its criterion fails) while everything else is measured. Compensation
+# switched off, as the paper's scenarios do, is skipped with a note (nothing to switch off).
 name: other_plugin
 duration: 2.0
 state: estimated
@@ -9,6 +10,8 @@ model_error: {mass: 0.1, com: 0.02, inertia: 0.1}
 controller_config: tests/tools/scenario/files/joint_pd.yaml
 commands:
   - {t: 0.0, mode: stand}
+compensation:
+  - {t: 0.0, enabled: false}
 metrics:
   - {name: fall, kind: fall}
   - {name: qp_failures, kind: qp_failures}
