@@ -127,7 +127,7 @@ TEST(Codec, DoublesDecodeIntoALocalAtFullOptimisation) {
 
 TEST(Codec, EveryTypeHasItsOwnFingerprint) {
   const auto all = hashes(legd::testing::AllMessageTypes{});
-  EXPECT_EQ(all.size(), 12u);
+  EXPECT_EQ(all.size(), 13u);
   EXPECT_EQ(std::set<std::int64_t>(all.begin(), all.end()).size(), all.size());
 }
 

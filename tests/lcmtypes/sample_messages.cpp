@@ -236,6 +236,25 @@ legd_msgs::mode_command_t sample_mode_command() {
   return m;
 }
 
+legd_msgs::can_health_t sample_can_health(int n) {
+  Counter c(1300);
+  legd_msgs::can_health_t m{};
+  m.utime = c.i64();
+  m.tick = c.i64();
+  m.num_buses = n;
+  for (int b = 0; b < n; ++b) {
+    m.bus_name.push_back("can" + std::to_string(b));
+    m.state.push_back(static_cast<std::int8_t>(b % 4));  // every STATE_*
+    m.tx_fail_run.push_back(c.i32());
+  }
+  for (auto* field : {&m.tx_frames, &m.tx_dropped, &m.tx_no_buffer, &m.tx_would_block, &m.tx_errors,
+                      &m.rx_frames, &m.rx_overflow, &m.rx_error_frames, &m.rx_bad_frames, &m.rx_errors,
+                      &m.bus_off, &m.error_passive, &m.error_warning, &m.controller_overflow}) {
+    for (int b = 0; b < n; ++b) field->push_back(c.i64());
+  }
+  return m;
+}
+
 // ---- comparisons ----
 
 #define EXPECT_FIELD(f) EXPECT_EQ(actual.f, expected.f) << #f
@@ -397,6 +416,29 @@ void expect_same(const legd_msgs::mode_command_t& expected,
   EXPECT_FIELD(vx);
   EXPECT_FIELD(vy);
   EXPECT_FIELD(yaw_rate);
+}
+
+void expect_same(const legd_msgs::can_health_t& expected, const legd_msgs::can_health_t& actual) {
+  EXPECT_FIELD(utime);
+  EXPECT_FIELD(tick);
+  EXPECT_FIELD(num_buses);
+  EXPECT_ARRAY(bus_name);
+  EXPECT_ARRAY(state);
+  EXPECT_ARRAY(tx_fail_run);
+  EXPECT_ARRAY(tx_frames);
+  EXPECT_ARRAY(tx_dropped);
+  EXPECT_ARRAY(tx_no_buffer);
+  EXPECT_ARRAY(tx_would_block);
+  EXPECT_ARRAY(tx_errors);
+  EXPECT_ARRAY(rx_frames);
+  EXPECT_ARRAY(rx_overflow);
+  EXPECT_ARRAY(rx_error_frames);
+  EXPECT_ARRAY(rx_bad_frames);
+  EXPECT_ARRAY(rx_errors);
+  EXPECT_ARRAY(bus_off);
+  EXPECT_ARRAY(error_passive);
+  EXPECT_ARRAY(error_warning);
+  EXPECT_ARRAY(controller_overflow);
 }
 
 #undef EXPECT_FIELD

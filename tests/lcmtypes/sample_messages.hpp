@@ -6,6 +6,7 @@
 // that an encode/decode/transport path drops or mixes up fails a comparison with a
 // value-initialised (all-zero) receiver.
 
+#include <legd_msgs/can_health_t.hpp>
 #include <legd_msgs/controller_status_t.hpp>
 #include <legd_msgs/event_t.hpp>
 #include <legd_msgs/joint_command_t.hpp>
@@ -42,6 +43,7 @@ legd_msgs::param_get_t sample_param_get();
 legd_msgs::param_set_t sample_param_set();
 legd_msgs::param_ack_t sample_param_ack();
 legd_msgs::mode_command_t sample_mode_command();
+legd_msgs::can_health_t sample_can_health(int n = 4);
 
 /// Field-by-field gtest expectations (exact: LCM moves bits, so no tolerance).
 void expect_same(const legd_msgs::robot_state_t& expected, const legd_msgs::robot_state_t& actual);
@@ -59,6 +61,7 @@ void expect_same(const legd_msgs::param_set_t& expected, const legd_msgs::param_
 void expect_same(const legd_msgs::param_ack_t& expected, const legd_msgs::param_ack_t& actual);
 void expect_same(const legd_msgs::mode_command_t& expected,
                  const legd_msgs::mode_command_t& actual);
+void expect_same(const legd_msgs::can_health_t& expected, const legd_msgs::can_health_t& actual);
 
 /// The whole message in LCM's wire format (fingerprint included).
 template <class Message>
@@ -96,6 +99,7 @@ LEGD_MESSAGE_TRAITS(param_get_t, sample_param_get, channel::kParamGet);
 LEGD_MESSAGE_TRAITS(param_set_t, sample_param_set, channel::kParamSet);
 LEGD_MESSAGE_TRAITS(param_ack_t, sample_param_ack, channel::kParamAck);
 LEGD_MESSAGE_TRAITS(mode_command_t, sample_mode_command, channel::kMode);
+LEGD_MESSAGE_TRAITS(can_health_t, sample_can_health, channel::kCanHealth);
 #undef LEGD_MESSAGE_TRAITS
 
 /// Every type, for TYPED_TEST_SUITE.
@@ -104,7 +108,8 @@ using AllMessageTypes =
                      legd_msgs::joint_command_t, legd_msgs::controller_status_t,
                      legd_msgs::loop_timing_t, legd_msgs::event_t, legd_msgs::param_desc_t,
                      legd_msgs::param_list_t, legd_msgs::param_get_t, legd_msgs::param_set_t,
-                     legd_msgs::param_ack_t, legd_msgs::mode_command_t>;
+                     legd_msgs::param_ack_t, legd_msgs::mode_command_t,
+                     legd_msgs::can_health_t>;
 
 /// Names typed tests after the message type instead of 0, 1, 2...
 struct MessageTypeName {

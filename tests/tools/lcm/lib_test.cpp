@@ -124,6 +124,37 @@ TEST(LcmToolsSummary, KeyFieldsOfEachTelemetryType) {
   EXPECT_THAT(summary(status), HasSubstr("contacts S---"));  // STANCE, then 3 x SWING
 }
 
+// can_health_t (issue 14's bus health): the channel names it, the summary gives each bus's
+// controller state and counts and the trouble only where there is some, the dump names
+// the states.
+TEST(LcmToolsSummary, CanHealthPerBus) {
+  EXPECT_EQ(channel_type(legd::msgs::channel::kCanHealth), "can_health_t");
+  legd_msgs::can_health_t h{};
+  h.num_buses = 2;
+  h.bus_name = {"can0", "can1"};
+  h.state = {legd_msgs::can_health_t::STATE_ERROR_ACTIVE, legd_msgs::can_health_t::STATE_BUS_OFF};
+  h.tx_fail_run = {0, 40};
+  for (auto* v : {&h.tx_frames, &h.tx_dropped, &h.tx_no_buffer, &h.tx_would_block, &h.tx_errors, &h.rx_frames,
+                  &h.rx_overflow, &h.rx_error_frames, &h.rx_bad_frames, &h.rx_errors, &h.bus_off, &h.error_passive,
+                  &h.error_warning, &h.controller_overflow}) {
+    *v = {0, 0};
+  }
+  h.rx_frames = {1200, 3};
+  h.tx_frames = {1200, 0};
+  h.rx_error_frames = {0, 2};
+  h.bus_off = {0, 1};
+  EXPECT_EQ(summary(h), "can0 ERROR_ACTIVE rx 1200 tx 1200, can1 BUS_OFF rx 3 tx 0 "
+                        "(dropped 0 overflow 0 error frames 2 bus-off 1)");
+  const auto bytes = encode(h);
+  const auto decoded = summarize_message(legd::msgs::channel::kCanHealth, bytes.data(), bytes.size());
+  EXPECT_TRUE(decoded.ok);
+  EXPECT_EQ(decoded.summary, summary(h));
+  std::ostringstream out;
+  print_fields(out, h);
+  EXPECT_THAT(out.str(), HasSubstr("state: [0 3] (ERROR_ACTIVE BUS_OFF)\n"));
+  EXPECT_THAT(out.str(), HasSubstr("controller_overflow: [0 0]\n"));
+}
+
 TEST(LcmToolsSummary, DumpHasEveryField) {
   legd_msgs::joint_command_t command{};
   command.tick = 5;

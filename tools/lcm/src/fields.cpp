@@ -252,4 +252,28 @@ void print_fields(std::ostream& out, const legd_msgs::mode_command_t& m, int ind
   f("yaw_rate", m.yaw_rate);
 }
 
+void print_fields(std::ostream& out, const legd_msgs::can_health_t& m, int indent) {
+  Fields f(out, indent);
+  f("utime", m.utime);
+  f("tick", m.tick);
+  f("num_buses", m.num_buses);
+  f("bus_name", m.bus_name);
+  f.named("state", m.state, can_state_name);
+  f("tx_fail_run", m.tx_fail_run);
+  f("tx_frames", m.tx_frames);
+  f("tx_dropped", m.tx_dropped);
+  f("tx_no_buffer", m.tx_no_buffer);
+  f("tx_would_block", m.tx_would_block);
+  f("tx_errors", m.tx_errors);
+  f("rx_frames", m.rx_frames);
+  f("rx_overflow", m.rx_overflow);
+  f("rx_error_frames", m.rx_error_frames);
+  f("rx_bad_frames", m.rx_bad_frames);
+  f("rx_errors", m.rx_errors);
+  f("bus_off", m.bus_off);
+  f("error_passive", m.error_passive);
+  f("error_warning", m.error_warning);
+  f("controller_overflow", m.controller_overflow);
+}
+
 }  // namespace legd::lcm_tools

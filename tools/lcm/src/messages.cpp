@@ -37,6 +37,7 @@ constexpr std::tuple kKinds{
     Kind<legd_msgs::param_set_t>{ch::kParamSet},
     Kind<legd_msgs::param_ack_t>{ch::kParamAck},
     Kind<legd_msgs::mode_command_t>{ch::kMode},
+    Kind<legd_msgs::can_health_t>{ch::kCanHealth},
     Kind<legd_msgs::param_desc_t>{""},
 };
 

@@ -2,6 +2,7 @@
 
 #include "legd/lcm_tools/names.hpp"
 
+#include <legd_msgs/can_health_t.hpp>
 #include <legd_msgs/controller_status_t.hpp>
 #include <legd_msgs/event_t.hpp>
 #include <legd_msgs/joint_command_t.hpp>
@@ -98,6 +99,15 @@ std::string joint_mode_name(std::int8_t mode) {
                                                    {C::MODE_TORQUE, "TORQUE"},
                                                    {C::MODE_JOINT_IMPEDANCE, "JOINT_IMPEDANCE"}}};
   return lookup(kTable, mode, "MODE");
+}
+
+std::string can_state_name(std::int8_t state) {
+  using H = legd_msgs::can_health_t;
+  static constexpr std::array<Entry, 4> kTable = {{{H::STATE_ERROR_ACTIVE, "ERROR_ACTIVE"},
+                                                   {H::STATE_ERROR_WARNING, "ERROR_WARNING"},
+                                                   {H::STATE_ERROR_PASSIVE, "ERROR_PASSIVE"},
+                                                   {H::STATE_BUS_OFF, "BUS_OFF"}}};
+  return lookup(kTable, state, "STATE");
 }
 
 }  // namespace legd::lcm_tools

@@ -129,4 +129,21 @@ std::string summary(const legd_msgs::mode_command_t& m) {
                 mode_name(m.requested_mode).c_str(), m.vx, m.vy, m.yaw_rate);
 }
 
+std::string summary(const legd_msgs::can_health_t& m) {
+  // The arrays are num_buses long when the message decoded (decode checks the lengths).
+  std::string line;
+  for (std::size_t b = 0; b < static_cast<std::size_t>(std::max(m.num_buses, 0)); ++b) {
+    if (!line.empty()) line += ", ";
+    line += m.bus_name[b] + " " + can_state_name(m.state[b]) +
+            format(" rx %lld tx %lld", static_cast<long long>(m.rx_frames[b]), static_cast<long long>(m.tx_frames[b]));
+    const long long trouble = m.tx_dropped[b] + m.rx_overflow[b] + m.rx_error_frames[b] + m.bus_off[b];
+    if (trouble != 0) {
+      line += format(" (dropped %lld overflow %lld error frames %lld bus-off %lld)",
+                     static_cast<long long>(m.tx_dropped[b]), static_cast<long long>(m.rx_overflow[b]),
+                     static_cast<long long>(m.rx_error_frames[b]), static_cast<long long>(m.bus_off[b]));
+    }
+  }
+  return line.empty() ? std::string("no buses") : line;
+}
+
 }  // namespace legd::lcm_tools

@@ -29,14 +29,14 @@ types=$(awk '$3 == "ok" { print $2 }' "$work/decoded" | sort -u)
 n=$(echo "$types" | grep -c .)
 echo "FIGURE lcm_spy.types_decoded $n count"
 for type in robot_state_t robot_info_t joint_command_t controller_status_t loop_timing_t event_t \
-            param_desc_t param_list_t param_get_t param_set_t param_ack_t mode_command_t; do
+            param_desc_t param_list_t param_get_t param_set_t param_ack_t mode_command_t can_health_t; do
   grep -qx "legd_msgs.$type" <<<"$types" || fail "no logged $type decoded"
 done
 grep -q '^LEGD_STATE legd_msgs.robot_state_t ok .*num_joints=12' "$work/decoded" || fail "robot_state_t's fields did not come through"
-# lcm-spy itself through the wrapper: it starts (no -Xincgc refusal), finds all twelve
+# lcm-spy itself through the wrapper: it starts (no -Xincgc refusal), finds all thirteen
 # types on its class path, and stops only where it opens its window (no display here).
 spy_out=$(env -u DISPLAY timeout 60 "$spy" 2>&1); spy_rc=$?
-grep -q 'Found 12 LCM types' <<<"$spy_out" || { echo "$spy_out" >&2; fail "lcm-spy did not find the 12 legd types"; }
+grep -q 'Found 13 LCM types' <<<"$spy_out" || { echo "$spy_out" >&2; fail "lcm-spy did not find the 13 legd types"; }
 grep -q 'HeadlessException' <<<"$spy_out" || { echo "$spy_out" >&2; fail "lcm-spy did not get as far as its window"; }
 [ "$spy_rc" -eq 1 ] || fail "legd-lcm-spy without a display exited $spy_rc (want 1)"
 echo "lcm_spy_test: PASS: $n types logged and decoded through legd-msgs.jar as lcm-spy finds them; lcm-spy starts with them"

@@ -31,6 +31,7 @@ int main() {
     const auto set = t::sample_param_set();
     const auto ack = t::sample_param_ack();
     const auto mode = t::sample_mode_command();
+    const auto health = t::sample_can_health();
     failures += lcm.publish(ch::kState, &robot_state) != 0;
     failures += lcm.publish(ch::kRobotInfo, &robot_info) != 0;
     failures += lcm.publish(ch::kCommand, &command) != 0;
@@ -43,6 +44,7 @@ int main() {
     failures += lcm.publish(ch::kParamSet, &set) != 0;
     failures += lcm.publish(ch::kParamAck, &ack) != 0;
     failures += lcm.publish(ch::kMode, &mode) != 0;
+    failures += lcm.publish(ch::kCanHealth, &health) != 0;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   return failures == 0 ? 0 : 1;

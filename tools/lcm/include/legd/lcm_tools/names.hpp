@@ -25,5 +25,7 @@ std::string qp_status_name(std::int8_t status);
 std::string contact_name(std::int8_t contact);
 /// joint_command_t::MODE_* without the prefix ("JOINT_IMPEDANCE").
 std::string joint_mode_name(std::int8_t mode);
+/// can_health_t::STATE_* without the prefix ("BUS_OFF").
+std::string can_state_name(std::int8_t state);
 
 }  // namespace legd::lcm_tools

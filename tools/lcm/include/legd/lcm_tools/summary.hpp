@@ -2,6 +2,7 @@
 // One-line summaries of legd_msgs messages (legd-spy's "latest" column, legd-ctl's event
 // lines) and their field-by-field dumps (legd-spy --print). Not real-time code.
 
+#include <legd_msgs/can_health_t.hpp>
 #include <legd_msgs/controller_status_t.hpp>
 #include <legd_msgs/event_t.hpp>
 #include <legd_msgs/joint_command_t.hpp>
@@ -34,6 +35,8 @@ std::string summary(const legd_msgs::param_get_t& m);
 std::string summary(const legd_msgs::param_set_t& m);
 std::string summary(const legd_msgs::param_ack_t& m);
 std::string summary(const legd_msgs::mode_command_t& m);
+/// "can0 ERROR_ACTIVE rx 1200 tx 1200, can1 BUS_OFF rx 3 tx 0 (bus-off 1), ..."
+std::string summary(const legd_msgs::can_health_t& m);
 
 /// Every field, one `name: value` line each (arrays as `[a b c]`, per-foot and per-joint
 /// arrays of arrays one row per element), indented by `indent` spaces.
@@ -49,5 +52,6 @@ void print_fields(std::ostream& out, const legd_msgs::param_get_t& m, int indent
 void print_fields(std::ostream& out, const legd_msgs::param_set_t& m, int indent = 0);
 void print_fields(std::ostream& out, const legd_msgs::param_ack_t& m, int indent = 0);
 void print_fields(std::ostream& out, const legd_msgs::mode_command_t& m, int indent = 0);
+void print_fields(std::ostream& out, const legd_msgs::can_health_t& m, int indent = 0);
 
 }  // namespace legd::lcm_tools
