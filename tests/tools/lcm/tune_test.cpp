@@ -78,6 +78,26 @@ TEST_F(LegdTune, SetOutOfRangeIsRefusedAndTheValueInForceShown) {
   EXPECT_EQ(daemon_->current("controller/base_kp_z"), 1200.0);
 }
 
+// Refused as stale (it arrived too late, e.g. on a loaded machine): sent again with a
+// fresh utime, same request id, and the second copy's answer counts.
+TEST_F(LegdTune, AStaleRefusalIsSentAgainFresh) {
+  daemon_->stale_sets = 1;
+  const auto r = tune({"--timeout", "5", "set", "controller/base_kp_z", "1400"});
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_EQ(r.out, "controller/base_kp_z = 1400 (accepted)\n");
+  const auto sets = daemon_->sets();
+  ASSERT_EQ(sets.size(), 2U);
+  EXPECT_EQ(sets[0].request_id, sets[1].request_id);
+  EXPECT_GT(sets[1].utime, sets[0].utime);
+
+  // Always stale: no answer that counts within the timeout, and it says why.
+  daemon_->stale_sets = 1000;
+  const auto never = tune({"--timeout", "1.5", "set", "controller/base_kp_z", "1300"});
+  EXPECT_EQ(never.status, 1);
+  EXPECT_THAT(never.err, HasSubstr("refused for arriving late (stale)"));
+  EXPECT_EQ(daemon_->current("controller/base_kp_z"), 1400.0);
+}
+
 TEST_F(LegdTune, NoAnswerTimesOutWithStatus1) {
   const auto r = tune({"--timeout", "0.5", "set", "silent/never_answered", "1"});
   EXPECT_FALSE(r.timed_out);

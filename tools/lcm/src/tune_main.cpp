@@ -47,6 +47,7 @@ class ParamReplies {
   std::optional<legd_msgs::param_ack_t> ack;
   std::optional<legd_msgs::param_list_t> list;
   long long undecodable = 0;
+  long long late_refusals = 0;  ///< refused as stale, from the future or queue full
 
  private:
   void on_ack(const lcm::ReceiveBuffer& buffer) {
@@ -54,6 +55,14 @@ class ParamReplies {
     if (!legd::msgs::try_decode(buffer.data, buffer.data_size, message)) {
       ++undecodable;
     } else if (message.request_id == request_id_) {
+      // Refused for when it arrived, not for what it asks (docs/daemon.md: stale, from the
+      // future, queue full; a loaded machine delays a datagram by seconds): as if lost, so
+      // the copy sent next, with a fresh utime, gets the answer.
+      if (!message.ok && (message.reason.starts_with("stale") || message.reason.starts_with("from the future") ||
+                          message.reason.starts_with("queue full"))) {
+        ++late_refusals;
+        return;
+      }
       ack = std::move(message);
     }
   }
@@ -170,6 +179,9 @@ int run(int argc, char** argv) {
     std::string got = replies.ack ? "the ack came but no param_list_t" : "no param_ack_t";
     got += " (sent " + std::to_string(sent) + " times)";
     if (replies.undecodable > 0) got += ", " + std::to_string(replies.undecodable) + " undecodable";
+    if (replies.late_refusals > 0) {
+      got += ", " + std::to_string(replies.late_refusals) + " refused for arriving late (stale) or too early";
+    }
     std::fprintf(stderr,
                  "legd-tune: no answer to %s (request_id %lld) within %g s: %s. Is legd running "
                  "and on %s?\n",

@@ -119,7 +119,10 @@ void FakeDaemon::on_set(const lcm::ReceiveBuffer* buffer, const std::string&) {
   for (auto& p : params_) {
     if (p.name != request.name) continue;
     ack.value = p.current_value;
-    if (std::llabs(now - request.utime) > kMaxRequestAgeUs) {
+    if (stale_sets > 0) {
+      --stale_sets;
+      ack.reason = "stale: utime " + std::to_string(request.utime) + " is 1557751 us old (limit 500000 us)";
+    } else if (std::llabs(now - request.utime) > kMaxRequestAgeUs) {
       ack.reason = "stale or future request";
     } else if (!(request.value >= p.min_value && request.value <= p.max_value)) {
       ack.reason =

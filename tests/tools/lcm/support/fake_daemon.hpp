@@ -48,6 +48,9 @@ class FakeDaemon {
   std::atomic<bool> follow_modes{true};
   /// The next N mode requests are recorded but otherwise ignored, as if lost on the way.
   std::atomic<int> lose_modes{0};
+  /// The next N parameter sets are refused as stale, as the daemon words it (a datagram
+  /// delayed past its age limit on a loaded machine).
+  std::atomic<int> stale_sets{0};
 
   std::vector<legd_msgs::param_get_t> gets() const;
   std::vector<legd_msgs::param_set_t> sets() const;
