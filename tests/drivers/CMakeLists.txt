@@ -46,12 +46,12 @@ if(TARGET legd_drivers_robot)
   # reason for an overloaded one. (The exit status is echoed: with a pass regex ctest
   # ignores it.)
   add_test(NAME bus_budget_cli_default
-           COMMAND sh -c "\"$1\" \"$2\"; echo \"exit=$?\"" sh
+           COMMAND sh -c "\"$1\" --config \"$2\"; echo \"exit=$?\"" sh
                    $<TARGET_FILE:legd-bus-budget> ${PROJECT_SOURCE_DIR}/config/legd.yaml)
   set_tests_properties(bus_budget_cli_default PROPERTIES PASS_REGULAR_EXPRESSION
     "^FIGURE can.bus_load.can0 [0-9.]+ %\nFIGURE can.bus_load.can1 [0-9.]+ %\nFIGURE can.bus_load.can2 [0-9.]+ %\nFIGURE can.bus_load.can3 [0-9.]+ %\nexit=0\n$")
   add_test(NAME bus_budget_cli_overloaded
-           COMMAND sh -c "\"$1\" \"$2\" 2>&1; echo \"exit=$?\"" sh
+           COMMAND sh -c "\"$1\" --config \"$2\" 2>&1; echo \"exit=$?\"" sh
                    $<TARGET_FILE:legd-bus-budget>
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/overloaded_one_bus.yaml)
   set_tests_properties(bus_budget_cli_overloaded PROPERTIES PASS_REGULAR_EXPRESSION
