@@ -135,8 +135,10 @@ class LegdPlot : public ::testing::Test {
         }
         ASSERT_NO_FATAL_FAILURE(write(log, ch::kStatus, status));
       }
-      // legd-ctl walk: 20 Hz by the wall clock, i.e. every 6.67 ticks here.
-      if (tick >= 1200 && tick < 1300 && (i * kUtimePerTickUs) % 50'000 < kUtimePerTickUs) {
+      // legd-ctl walk: 20 Hz by the wall clock, i.e. every 6.67 ticks here, with a pause of
+      // 40 ticks (0.3 s of the clock, more than the daemon's command timeout) in the middle.
+      if (tick >= 1200 && tick < 1300 && !(tick >= 1240 && tick < 1280) &&
+          (i * kUtimePerTickUs) % 50'000 < kUtimePerTickUs) {
         legd_msgs::mode_command_t walk{};
         walk.utime = utime + 100;  // sent just after this state was sampled
         walk.requested_mode = legd_msgs::mode_command_t::MODE_CONTROL;
@@ -259,6 +261,19 @@ TEST_F(LegdPlot, FiguresAndCsvOfALogOverRobotTime) {
   const auto last = cells(request.back());
   EXPECT_NEAR(std::stod(last[0]), 3.25 + 0.25, 0.02);  // the last command near tick 1300, + 0.25 s
   EXPECT_EQ(last[3], "0");
+  // The pause: a zero where the daemon's timeout struck, 0.25 s of its clock after the
+  // command before the pause (about 33 ticks here, not 0.25 s of robot time), and the
+  // rows in robot-time order (a step plot of them must not run backwards).
+  int pause_zeros = 0;
+  for (std::size_t k = 2; k + 1 < request.size(); ++k) {
+    const auto cell = cells(request[k]);
+    EXPECT_LE(std::stod(cells(request[k - 1])[0]), std::stod(cell[0])) << request[k];
+    if (cell[3] == "0") {
+      ++pause_zeros;
+      EXPECT_NEAR(std::stod(cell[0]), 3.085 + 33 * 0.0025, 0.005) << request[k];  // tick 1234 + 33
+    }
+  }
+  EXPECT_EQ(pause_zeros, 1);
 
   const auto timing = lines_of(dir_ / "run.timing.csv");
   ASSERT_EQ(timing.size(), 3U);

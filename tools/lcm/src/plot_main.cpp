@@ -438,9 +438,13 @@ int run(int argc, char** argv) {
       if (ok) {
         const double t = tick_at(m.utime);
         if (last_request && 1e-6 * static_cast<double>(m.utime - last_request->second) > kCommandTimeoutS) {
+          // The daemon's timeout runs on its clock (utime): the zero goes in at the robot
+          // time of that instant, which a lock-step run (robot time slower than the clock)
+          // puts well before last + timeout.
+          const auto timeout_utime = last_request->second + static_cast<std::int64_t>(kCommandTimeoutS * 1e6);
           char row[128];
-          std::snprintf(row, sizeof row, "%.6f,%lld,,0,0,0\n", last_request->first + kCommandTimeoutS,
-                        static_cast<long long>(last_request->second + static_cast<std::int64_t>(kCommandTimeoutS * 1e6)));
+          std::snprintf(row, sizeof row, "%.6f,%lld,,0,0,0\n", tick_at(timeout_utime),
+                        static_cast<long long>(timeout_utime));
           requests << row;
         }
         const bool walking = m.requested_mode == mode_command_t::MODE_CONTROL;
