@@ -88,11 +88,36 @@ echo "FIGURE deb.unit_verified 1 bool"
 unset LEGD_SOURCE_DIR LEGD_PLUGIN_PATH  # nothing from the source tree
 bin=$root/usr/bin
 for p in "$bin"/legd*; do "$p" --version >/dev/null || fail "$p --version"; done
-# legd-lcm-spy takes the jar beside it (share/java), and lcm-spy finds the 12 types in it.
+# legd-lcm-spy takes the jar beside it (share/java), and lcm-spy finds the 13 types in it.
 spy_out=$(env -u DISPLAY timeout 60 "$bin/legd-lcm-spy" 2>&1)
-grep -q 'Found 12 LCM types' <<<"$spy_out" || { echo "$spy_out" >&2; fail "the installed legd-lcm-spy"; }
+grep -q 'Found 13 LCM types' <<<"$spy_out" || { echo "$spy_out" >&2; fail "the installed legd-lcm-spy"; }
 "$bin/legd-bus-budget" >"$work/budget.out" 2>&1 || { cat "$work/budget.out" >&2; fail "legd-bus-budget with the installed config"; }
 grep -q 'FIGURE can.bus_load.can0' "$work/budget.out" || fail "legd-bus-budget printed no load"
+
+# The CAN-at-boot example: one systemd-networkd file per bus of the installed legd.yaml,
+# with that bus's bit rates and FD mode (a copy that disagreed would bring a bus up at
+# the wrong rate).
+networkd=$root/usr/share/doc/legd/examples/systemd-networkd
+awk '/^can:/ { c = 1; next } c && /^  buses:/ { b = 1; next } c && b && /^    [a-z0-9_]+:/ { bus = $1; sub(":", "", bus) }
+     c && b && /^      (fd|nominal_bitrate|data_bitrate):/ { k = $1; sub(":", "", k); print bus, k, $2 }
+     c && /^  [a-z]/ && !/^  buses:/ { b = 0 } /^[a-z]/ && !/^can:/ { c = 0 }' "$root/etc/legd/legd.yaml" >"$work/buses"
+[ "$(awk '{ print $1 }' "$work/buses" | sort -u | wc -l)" -ge 1 ] || fail "no can.buses read from the installed legd.yaml"
+rate() { awk -v r="$1" 'BEGIN { n = r + 0; if (r ~ /M$/) n *= 1000000; else if (r ~ /K$/) n *= 1000; printf "%d", n }'; }
+buses=0
+for bus in $(awk '{ print $1 }' "$work/buses" | sort -u); do
+  file=$(grep -lx "Name=$bus" "$networkd"/*.network 2>/dev/null | head -n 1)
+  [ -n "$file" ] || fail "no systemd-networkd example for the bus $bus"
+  want_fd=$(awk -v b="$bus" '$1 == b && $2 == "fd" { print $3 }' "$work/buses")
+  want_nominal=$(awk -v b="$bus" '$1 == b && $2 == "nominal_bitrate" { print $3 }' "$work/buses")
+  want_data=$(awk -v b="$bus" '$1 == b && $2 == "data_bitrate" { print $3 }' "$work/buses")
+  [ "$(rate "$(sed -n 's/^BitRate=//p' "$file")")" = "$want_nominal" ] || fail "$file: BitRate is not $bus's $want_nominal"
+  if [ "$want_fd" = true ]; then
+    grep -qx 'FDMode=yes' "$file" || fail "$file: $bus is CAN FD, no FDMode=yes"
+    [ "$(rate "$(sed -n 's/^DataBitRate=//p' "$file")")" = "$want_data" ] || fail "$file: DataBitRate is not $bus's $want_data"
+  fi
+  buses=$((buses + 1))
+done
+echo "FIGURE deb.networkd_examples_checked $buses count"
 
 # ---- 4. the example plugin against the installed SDK ----
 example=$root/usr/share/doc/legd/examples/stand_hold
