@@ -3,7 +3,7 @@
 # and loopback LCM exist). legd-sim answers on the buses, legd drives it, lcm-logger
 # records every LCM message, legd-ctl is the operator:
 #   damp -> stand (STAND_UP from lying, then CONTROL) -> walk -> stand still -> sit -> off
-# While it runs, a progress line at least every 5 s (legd-spy --progress: robot time, the
+# While it runs, a progress line every 5 s (legd-spy --progress: robot time, the
 # daemon's mode, x and distance moved since CONTROL began, ticks per second) and a line
 # per step, on stderr. At the end the daemon's, the simulator's and the mission's FIGURE
 # lines, then tools/mission-report.sh: legd-plot's and a summary with the paths of the
@@ -63,12 +63,19 @@ legd=$!
 pids+=("$legd")
 
 # Progress: one long-running legd-spy (a process start costs seconds in user-mode Linux),
-# a line every 5 s to stderr and to progress.log, which the walk below reads too.
+# a line every second into progress.last, which the walk below reads, and every 5th of
+# them to stderr and progress.log.
 : >"$out/progress.log"
 exec 3>&2  # the reader below logs here (its own stderr is legd-spy's: /dev/null)
-"$spy" --channel 'LEGD_(STATE|TIMING)' --progress 5 2>/dev/null > >(
+"$spy" --channel 'LEGD_(STATE|TIMING)' --progress 1 2>/dev/null > >(
+  n=0
   while IFS= read -r line; do
-    case $line in progress:*) echo "$line" >>"$out/progress.log"; log "$line" 2>&3 ;; esac
+    case $line in
+      progress:*)
+        echo "$line" >"$out/progress.last"
+        if [ $((n % 5)) -eq 0 ]; then echo "$line" >>"$out/progress.log"; log "$line" 2>&3; fi
+        n=$((n + 1)) ;;
+    esac
   done) &
 progress=$!
 pids+=("$progress")
@@ -81,33 +88,49 @@ step() {  # step NAME CTL-ARGS...
   if ! "$ctl" "$@" >>"$out/ctl.out" 2>&1; then
     log "$name failed"; tail -n 20 "$out/ctl.out" >&2; status=1; return 1
   fi
+  log "$name: done"
 }
-last_progress() { tail -n 1 "$out/progress.log"; }
-base_x() {  # the daemon's estimate of the base x [m], from the latest progress line
-  last_progress | sed -n 's/.*, x \([-0-9.]*\) m.*/\1/p'
+# The walk polls the latest progress line with bash builtins only: inside user-mode Linux
+# under load every process started (tail, sed, awk) costs a second or more, and a slow
+# poll walks the robot far past its distance.
+progress_line=""
+read_progress() {  # sets progress_line (kept when the file is being rewritten)
+  local line=""
+  IFS= read -r line <"$out/progress.last" 2>/dev/null || true
+  [ -z "$line" ] || progress_line=$line
 }
-in_control() {  # the daemon still in CONTROL, by the latest progress line
-  [[ $(last_progress) == *", CONTROL, "* ]]
+base_x_mm() {  # the daemon's estimate of the base x [mm] in the latest progress line, or fails
+  [[ $progress_line =~ ,\ x\ (-?)([0-9]+)\.([0-9]{3})\ m ]] || return 1
+  x_mm=$((10#${BASH_REMATCH[2]} * 1000 + 10#${BASH_REMATCH[3]}))
+  [ -z "${BASH_REMATCH[1]}" ] || x_mm=$((-x_mm))
 }
+in_control() { [[ $progress_line == *", CONTROL, "* ]]; }
+mkfifo "$out/.pause" && exec 4<>"$out/.pause" && rm -f "$out/.pause"  # never has data
+pause() { read -r -t "$1" -u 4 _ || true; }  # sleep(1) without starting a process
+mm() { awk -v m="$1" 'BEGIN { printf "%d", m * 1000 + 0.5 }'; }
 walk() {  # one continuous walk command until the estimate moved walk_m (stop-and-go
   # would ask the gait to stop mid-stride, which is not what this mission is about)
-  local x0 x polls=0 ctl_pid
+  local x0_mm goal_mm polls=0 ctl_pid x_mm
+  goal_mm=$(mm "$walk_m")
   sleep 5  # a progress line from CONTROL
-  x0=$(base_x)
-  [ -n "$x0" ] || { log "no robot_state_t on LEGD_STATE (progress: $(last_progress))"; return 1; }
-  log "walking at $vx m/s from x = $x0 m until $walk_m m further"
+  read_progress
+  base_x_mm || { log "no robot_state_t on LEGD_STATE (progress: $progress_line)"; return 1; }
+  x0_mm=$x_mm
+  log "walking at $vx m/s from x = $x0_mm mm until $goal_mm mm further"
   "$ctl" walk --duration 3600 --vx "$vx" >>"$out/ctl.out" 2>&1 &
   ctl_pid=$!
   while :; do
-    sleep 2
+    pause 1
+    read_progress
     in_control || { log "the daemon left CONTROL while walking:"; grep -a 'fault' "$out/legd.err" >&2; kill -INT "$ctl_pid"; wait "$ctl_pid"; return 1; }
-    x=$(base_x)
+    base_x_mm || continue
     polls=$((polls + 1))
-    awk -v a="$x" -v b="$x0" -v d="$walk_m" 'BEGIN { exit !(a - b >= d) }' && break
-    [ "$polls" -lt 900 ] || { log "did not walk $walk_m m in 900 polls"; kill -INT "$ctl_pid"; wait "$ctl_pid"; return 1; }
+    [ $((x_mm - x0_mm)) -lt "$goal_mm" ] || break
+    [ "$polls" -lt 1800 ] || { log "did not walk $walk_m m in 1800 polls"; kill -INT "$ctl_pid"; wait "$ctl_pid"; return 1; }
   done
   kill -INT "$ctl_pid"; wait "$ctl_pid"  # legd-ctl sends zero velocity on Ctrl-C
-  walked=$(awk -v a="$x" -v b="$x0" 'BEGIN { printf "%.3f", a - b }')
+  walked=$(awk -v d="$((x_mm - x0_mm))" 'BEGIN { printf "%.3f", d / 1000 }')
+  log "walked $walked m by the daemon's estimate: stopping"
 }
 tune=$build/tools/lcm/legd-tune
 refusals() {  # LEGD_MISSION_CHECKS=1: bad requests are refused with their reason, loop undisturbed

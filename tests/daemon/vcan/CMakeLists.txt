@@ -12,11 +12,16 @@ function(legd_daemon_vcan_test name)
   set_tests_properties(${name} PROPERTIES LABELS "vcan;daemon" TIMEOUT 1000 RESOURCE_LOCK legd_daemon_uml)
 endfunction()
 
-# Stand up from lying, walk 0.2 m, refused parameter requests, sit down: legd-ctl and
-# legd-tune over LCM, the estimator in the loop.
-legd_daemon_vcan_test(test_daemon_mission_vcan ${PROJECT_SOURCE_DIR}/tools/sim-mission.sh ${PROJECT_BINARY_DIR}
-                      ${CMAKE_CURRENT_BINARY_DIR}/mission 0.2 0.1)
-set_tests_properties(test_daemon_mission_vcan PROPERTIES ENVIRONMENT "LEGD_MISSION_CHECKS=1")
+# The main job as `./legd.sh sim` runs it (tools/sim-main.sh, which starts its own
+# vcan-run): stand up from lying, walk 0.2 m, refused parameter requests, sit down
+# (legd-ctl and legd-tune over LCM, the estimator in the loop); its output stamped as it
+# arrives: never silent for more than 10 s; the summary's outputs exist.
+if(TARGET legd-plot AND TARGET legd-spy AND TARGET legd-tune)
+  add_test(NAME test_daemon_mission_vcan
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/main_job_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} 0.2)
+  set_tests_properties(test_daemon_mission_vcan PROPERTIES LABELS "vcan;daemon" TIMEOUT 1000
+                       RESOURCE_LOCK legd_daemon_uml)
+endif()
 
 # A recorded run replayed: the daemon sends exactly the recorded commands.
 legd_daemon_vcan_test(test_daemon_replay_vcan ${CMAKE_CURRENT_SOURCE_DIR}/replay_test.sh ${PROJECT_BINARY_DIR}
