@@ -150,7 +150,13 @@ refusals() {  # LEGD_MISSION_CHECKS=1: bad requests are refused with their reaso
 # The first command only once legd listens (it logs "running at" after its LCM threads
 # started; a mode command sent before is lost, and inside user-mode Linux legd's start
 # takes seconds).
-for _ in $(seq 600); do grep -q 'running at' "$out/legd.err" 2>/dev/null && break; sleep 0.1; done
+# (A line every 5 s meanwhile: the start took 11 s in a loaded guest.)
+said=$SECONDS
+for _ in $(seq 240); do
+  grep -q 'running at' "$out/legd.err" 2>/dev/null && break
+  pause 0.25
+  [ $((SECONDS - said)) -lt 5 ] || { said=$SECONDS; log "waiting for legd to start (real-time set-up, plugin, LCM)"; }
+done
 sleep 1
 walked=0
 step damp --wait-mode damping --timeout 10 damp &&
