@@ -3,7 +3,7 @@
 # only (under ROOT), each with its installed defaults: legd-sim with /etc/legd/legd.yaml,
 # the daemon with the same config and the plugin it names (libimpedance_qp.so, found in
 # ROOT/usr/lib/legd/controllers), lcm-logger (Debian's) and the installed legd-plot.
-#   1. stand up from lying, walk 1 s at 0.1 m/s, sit down (a scripted lock-step run);
+#   1. stand up from lying, walk 4 s at 0.1 m/s, sit down (a scripted lock-step run);
 #   2. the example plugin PLUGIN (built against the installed SDK) holds the robot after
 #      the stand-up.
 #   deb_vcan.sh ROOT PLUGIN SOURCE_DIR WORK_DIR
@@ -39,7 +39,7 @@ no_faults() {  # NAME
 start_sim walk
 lcm-logger --quiet "$work/walk.lcmlog" >/dev/null 2>&1 &
 logger=$!
-"$bin/legd" "${legd_args[@]}" --requests "$src/tests/install/stand_walk_sit.requests" --ticks 3000 \
+"$bin/legd" "${legd_args[@]}" --requests "$src/tests/install/stand_walk_sit.requests" --ticks 4400 \
   >"$work/walk.out" 2>"$work/walk.err" || { tail -20 "$work/walk.err" >&2; fail "the installed legd exited with $?"; }
 kill -INT "$logger"; wait "$logger" 2>/dev/null
 stop_sim
@@ -59,7 +59,7 @@ echo "FIGURE deb.installed.control_ticks $control count"
 walked=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == "daemon_mode") m = i; else if ($i == "base_x") x = i; next }
                   $m == 3 { if (!seen) { x0 = $x; seen = 1 } x1 = $x } END { printf "%.3f", x1 - x0 }' "$work/walk.state.csv")
 echo "FIGURE deb.installed.walked $walked m"
-awk -v w="$walked" 'BEGIN { exit !(w > 0.04) }' || fail "walked only $walked m in CONTROL (1 s at 0.1 m/s asked)"
+awk -v w="$walked" 'BEGIN { exit !(w > 0.04) }' || fail "walked only $walked m in CONTROL (4 s at 0.1 m/s asked)"
 
 # ---- 2. the example plugin, built against the installed SDK ----
 start_sim hold
