@@ -5,3 +5,9 @@ foreach(component IN LISTS LEGD_COMPONENTS)
     add_subdirectory(${component})
   endif()
 endforeach()
+
+# The command-line convention of every program (docs/cli.md).
+add_subdirectory(cli)
+
+# The installed package: the .deb, its unit, its daemon, the plugin SDK (tests/install).
+add_subdirectory(install)

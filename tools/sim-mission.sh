@@ -3,7 +3,11 @@
 # and loopback LCM exist). legd-sim answers on the buses, legd drives it, lcm-logger
 # records every LCM message, legd-ctl is the operator:
 #   damp -> stand (STAND_UP from lying, then CONTROL) -> walk -> stand still -> sit -> off
-# Prints the daemon's and the simulator's FIGURE lines, then the mission's own.
+# While it runs, a progress line every 5 s (legd-spy --progress: robot time, the
+# daemon's mode, x and distance moved since CONTROL began, ticks per second) and a line
+# per step, on stderr. At the end the daemon's, the simulator's and the mission's FIGURE
+# lines, then tools/mission-report.sh: legd-plot's and a summary with the paths of the
+# log, the CSVs and the plot (LEGD_MISSION_REPORT=host leaves that to the caller).
 #
 #   tools/sim-mission.sh BUILD_DIR OUT_DIR [WALK_METRES] [VX]
 #
@@ -19,7 +23,8 @@ walk_m=${3:-1.0}
 vx=${4:-0.1}
 src=$(cd "$(dirname "$0")/.." && pwd)
 mkdir -p "$out"
-log() { printf 'sim-mission: %s\n' "$*" >&2; }
+started=$SECONDS
+log() { printf 'sim-mission: [%4d s] %s\n' "$((SECONDS - started))" "$*" >&2; }
 
 ctl=$build/tools/lcm/legd-ctl
 spy=$build/tools/lcm/legd-spy
@@ -30,16 +35,16 @@ if grep -q 'UML' /proc/cpuinfo 2>/dev/null; then
   pace=(--lockstep 2000)
   log "inside user-mode Linux: the daemon is paced by the simulated robot (--lockstep)"
 fi
-plot=$build/tools/lcm/legd-plot
 pids=()
 cleanup() { for p in "${pids[@]}"; do kill -TERM "$p" 2>/dev/null; done; wait 2>/dev/null; }
 trap cleanup EXIT
 
+log "starting legd-sim (the simulated robot, lying) on vcan0-3"
 "$build/tools/sim_can/legd-sim" --config "$src/config/legd.yaml" --iface-prefix vcan --start lying \
   >"$out/sim.out" 2>"$out/sim.err" &
 sim=$!
 pids+=("$sim")
-for _ in $(seq 100); do grep -q 'legd-sim: ready' "$out/sim.err" && break; sleep 0.1; done
+for _ in $(seq 300); do grep -q 'legd-sim: ready' "$out/sim.err" && break; sleep 0.1; done
 grep -q 'legd-sim: ready' "$out/sim.err" || { log "legd-sim did not start:"; cat "$out/sim.err" >&2; exit 1; }
 
 rm -f "$out/legd.lcmlog"
@@ -47,11 +52,33 @@ lcm-logger --quiet "$out/legd.lcmlog" >"$out/logger.out" 2>&1 &
 logger=$!
 pids+=("$logger")
 
-"$build/daemon/app/legd" --allow-root --config "$src/config/legd.yaml" --iface-prefix vcan \
-  --plugin "$build/controllers/impedance_qp/libimpedance_qp.so" --development-run "${pace[@]}" \
+log "starting the legd daemon (impedance_qp, the estimator)"
+legd_args=()
+# legd refuses to run as root without --allow-root (docs/cli.md): the guest runs as root.
+[ "$(id -u)" -ne 0 ] || legd_args+=(--allow-root)
+"$build/daemon/app/legd" --config "$src/config/legd.yaml" --iface-prefix vcan \
+  --plugin "$build/controllers/impedance_qp/libimpedance_qp.so" --development-run "${pace[@]}" "${legd_args[@]}" \
   >"$out/legd.out" 2>"$out/legd.err" &
 legd=$!
 pids+=("$legd")
+
+# Progress: one long-running legd-spy (a process start costs seconds in user-mode Linux),
+# a line every second into progress.last, which the walk below reads, and every 5th of
+# them to stderr and progress.log.
+: >"$out/progress.log"
+exec 3>&2  # the reader below logs here (its own stderr is legd-spy's: /dev/null)
+"$spy" --channel 'LEGD_(STATE|TIMING)' --progress 1 2>/dev/null > >(
+  n=0
+  while IFS= read -r line; do
+    case $line in
+      progress:*)
+        echo "$line" >"$out/progress.last"
+        if [ $((n % 5)) -eq 0 ]; then echo "$line" >>"$out/progress.log"; log "$line" 2>&3; fi
+        n=$((n + 1)) ;;
+    esac
+  done) &
+progress=$!
+pids+=("$progress")
 
 status=0
 step() {  # step NAME CTL-ARGS...
@@ -61,38 +88,49 @@ step() {  # step NAME CTL-ARGS...
   if ! "$ctl" "$@" >>"$out/ctl.out" 2>&1; then
     log "$name failed"; tail -n 20 "$out/ctl.out" >&2; status=1; return 1
   fi
+  log "$name: done"
 }
-state_field() {  # FIELD: its line from one robot_state_t, as legd-spy prints it
-  # (awk reads to the end: an early-exiting grep would kill legd-spy with SIGPIPE, which
-  # pipefail reports as a failure)
-  "$spy" --channel LEGD_STATE --print LEGD_STATE --once --duration 5 2>/dev/null |
-    awk -v f="$1:" '$1 == f && !done { print; done = 1 }'
+# The walk polls the latest progress line with bash builtins only: inside user-mode Linux
+# under load every process started (tail, sed, awk) costs a second or more, and a slow
+# poll walks the robot far past its distance.
+progress_line=""
+read_progress() {  # sets progress_line (kept when the file is being rewritten)
+  local line=""
+  IFS= read -r line <"$out/progress.last" 2>/dev/null || true
+  [ -z "$line" ] || progress_line=$line
 }
-base_x() {  # the daemon's estimate of the base x [m]
-  state_field base_position | sed 's/.*\[\([^] ]*\).*/\1/'
+base_x_mm() {  # the daemon's estimate of the base x [mm] in the latest progress line, or fails
+  [[ $progress_line =~ ,\ x\ (-?)([0-9]+)\.([0-9]{3})\ m ]] || return 1
+  x_mm=$((10#${BASH_REMATCH[2]} * 1000 + 10#${BASH_REMATCH[3]}))
+  [ -z "${BASH_REMATCH[1]}" ] || x_mm=$((-x_mm))
 }
-in_control() {  # the daemon still in CONTROL (daemon_mode 3)
-  [[ $(state_field daemon_mode) == *"(CONTROL)"* ]]
-}
+in_control() { [[ $progress_line == *", CONTROL, "* ]]; }
+mkfifo "$out/.pause" && exec 4<>"$out/.pause" && rm -f "$out/.pause"  # never has data
+pause() { read -r -t "$1" -u 4 _ || true; }  # sleep(1) without starting a process
+mm() { awk -v m="$1" 'BEGIN { printf "%d", m * 1000 + 0.5 }'; }
 walk() {  # one continuous walk command until the estimate moved walk_m (stop-and-go
   # would ask the gait to stop mid-stride, which is not what this mission is about)
-  local x0 x polls=0 ctl_pid
-  x0=$(base_x)
-  [ -n "$x0" ] || { log "no robot_state_t on LEGD_STATE"; return 1; }
-  log "walking from x = $x0 m until $walk_m m further"
+  local x0_mm goal_mm polls=0 ctl_pid x_mm
+  goal_mm=$(mm "$walk_m")
+  sleep 5  # a progress line from CONTROL
+  read_progress
+  base_x_mm || { log "no robot_state_t on LEGD_STATE (progress: $progress_line)"; return 1; }
+  x0_mm=$x_mm
+  log "walking at $vx m/s from x = $x0_mm mm until $goal_mm mm further"
   "$ctl" walk --duration 3600 --vx "$vx" >>"$out/ctl.out" 2>&1 &
   ctl_pid=$!
   while :; do
-    sleep 2
+    pause 1
+    read_progress
     in_control || { log "the daemon left CONTROL while walking:"; grep -a 'fault' "$out/legd.err" >&2; kill -INT "$ctl_pid"; wait "$ctl_pid"; return 1; }
-    x=$(base_x)
+    base_x_mm || continue
     polls=$((polls + 1))
-    log "x = $x m"
-    awk -v a="$x" -v b="$x0" -v d="$walk_m" 'BEGIN { exit !(a - b >= d) }' && break
-    [ "$polls" -lt 300 ] || { log "did not walk $walk_m m in 300 polls"; kill -INT "$ctl_pid"; wait "$ctl_pid"; return 1; }
+    [ $((x_mm - x0_mm)) -lt "$goal_mm" ] || break
+    [ "$polls" -lt 1800 ] || { log "did not walk $walk_m m in 1800 polls"; kill -INT "$ctl_pid"; wait "$ctl_pid"; return 1; }
   done
   kill -INT "$ctl_pid"; wait "$ctl_pid"  # legd-ctl sends zero velocity on Ctrl-C
-  echo "FIGURE mission.walk_distance_estimate $(awk -v a="$x" -v b="$x0" 'BEGIN { printf "%.3f", a - b }') m"
+  walked=$(awk -v d="$((x_mm - x0_mm))" 'BEGIN { printf "%.3f", d / 1000 }')
+  log "walked $walked m by the daemon's estimate: stopping"
 }
 tune=$build/tools/lcm/legd-tune
 refusals() {  # LEGD_MISSION_CHECKS=1: bad requests are refused with their reason, loop undisturbed
@@ -112,8 +150,15 @@ refusals() {  # LEGD_MISSION_CHECKS=1: bad requests are refused with their reaso
 # The first command only once legd listens (it logs "running at" after its LCM threads
 # started; a mode command sent before is lost, and inside user-mode Linux legd's start
 # takes seconds).
-for _ in $(seq 600); do grep -q 'running at' "$out/legd.err" 2>/dev/null && break; sleep 0.1; done
+# (A line every 5 s meanwhile: the start took 11 s in a loaded guest.)
+said=$SECONDS
+for _ in $(seq 240); do
+  grep -q 'running at' "$out/legd.err" 2>/dev/null && break
+  pause 0.25
+  [ $((SECONDS - said)) -lt 5 ] || { said=$SECONDS; log "waiting for legd to start (real-time set-up, plugin, LCM)"; }
+done
 sleep 1
+walked=0
 step damp --wait-mode damping --timeout 10 damp &&
   step stand --wait-mode control --timeout 60 stand &&
   refusals &&
@@ -124,15 +169,21 @@ sleep 1
 kill -TERM "$legd"; wait "$legd"; legd_rc=$?
 kill -TERM "$sim"; wait "$sim"
 kill -TERM "$logger"; wait "$logger" 2>/dev/null
+kill -INT "$progress"; wait "$progress" 2>/dev/null
 pids=()
 cat "$out/legd.out"
 grep '^FIGURE' "$out/sim.out"
 [ "$legd_rc" -eq 0 ] || { log "legd exited with $legd_rc:"; tail -n 30 "$out/legd.err" >&2; status=1; }
 if grep -q 'fault:' "$out/ctl.out"; then log "the daemon reported a fault:"; grep 'fault:' "$out/ctl.out" >&2; status=1; fi
-if [ -x "$plot" ] && [ -s "$out/legd.lcmlog" ]; then
-  "$plot" -o "$out/mission" "$out/legd.lcmlog" >"$out/plot.out" 2>&1 || log "legd-plot failed (see $out/plot.out)"
-  grep '^FIGURE' "$out/plot.out"
+{
+  echo "FIGURE mission.ok $((1 - status)) bool"
+  echo "FIGURE mission.walk_distance_estimate ${walked} m"
+  echo "FIGURE mission.wall_time $((SECONDS - started)) s"
+} >"$out/mission.figures"
+cat "$out/mission.figures"
+# The plot and the summary: here, or on the host after the guest (LEGD_MISSION_REPORT=host,
+# tools/sim-main.sh), where gnuplot takes seconds instead of minutes.
+if [ "${LEGD_MISSION_REPORT:-here}" != host ]; then
+  "$src/tools/mission-report.sh" "$build" "$out" || status=1
 fi
-echo "FIGURE mission.ok $((1 - status)) bool"
-log "outputs in $out (legd.lcmlog, legd.err, sim.out, ctl.out, mission.*.csv, mission.png)"
 exit "$status"

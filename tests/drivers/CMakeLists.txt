@@ -20,8 +20,11 @@ add_test(NAME vcan_run_native_mode
 # A hung command is killed after --timeout, with exit status 124.
 add_test(NAME vcan_run_times_out
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan_run_timeout_test.sh ${LEGD_VCAN_RUN})
+# Output streams while the command runs; a process left behind does not hold vcan-run.
+add_test(NAME vcan_run_streams_output
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/vcan_run_stream_test.sh ${LEGD_VCAN_RUN})
 set_tests_properties(vcan_run_makes_interfaces vcan_run_carries_status vcan_run_native_mode
-                     vcan_run_times_out
+                     vcan_run_times_out vcan_run_streams_output
                      PROPERTIES LABELS vcan TIMEOUT 300)
 
 # legd's CAN protocol, the drive-side watchdog model and the in-memory bus: any host.
@@ -43,12 +46,12 @@ if(TARGET legd_drivers_robot)
   # reason for an overloaded one. (The exit status is echoed: with a pass regex ctest
   # ignores it.)
   add_test(NAME bus_budget_cli_default
-           COMMAND sh -c "\"$1\" \"$2\"; echo \"exit=$?\"" sh
+           COMMAND sh -c "\"$1\" --config \"$2\"; echo \"exit=$?\"" sh
                    $<TARGET_FILE:legd-bus-budget> ${PROJECT_SOURCE_DIR}/config/legd.yaml)
   set_tests_properties(bus_budget_cli_default PROPERTIES PASS_REGULAR_EXPRESSION
     "^FIGURE can.bus_load.can0 [0-9.]+ %\nFIGURE can.bus_load.can1 [0-9.]+ %\nFIGURE can.bus_load.can2 [0-9.]+ %\nFIGURE can.bus_load.can3 [0-9.]+ %\nexit=0\n$")
   add_test(NAME bus_budget_cli_overloaded
-           COMMAND sh -c "\"$1\" \"$2\" 2>&1; echo \"exit=$?\"" sh
+           COMMAND sh -c "\"$1\" --config \"$2\" 2>&1; echo \"exit=$?\"" sh
                    $<TARGET_FILE:legd-bus-budget>
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/overloaded_one_bus.yaml)
   set_tests_properties(bus_budget_cli_overloaded PROPERTIES PASS_REGULAR_EXPRESSION

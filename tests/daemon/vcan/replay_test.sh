@@ -19,7 +19,7 @@ ticks=2700
 if grep -q UML /proc/cpuinfo 2>/dev/null; then
   echo 16777216 >/proc/sys/net/core/rmem_max
 fi
-ifaces=(vcan0=can0 vcan1=can1 vcan2=can2 vcan3=can3)
+ifaces=(--iface can0=vcan0 --iface can1=vcan1 --iface can2=vcan2 --iface can3=vcan3)
 
 run_daemon() {  # out-prefix
   "$build/daemon/app/legd" --allow-root --config "$src/config/legd.yaml" --iface-prefix vcan \
@@ -27,10 +27,6 @@ run_daemon() {  # out-prefix
     --lockstep 500 --requests "$src/tests/daemon/vcan/stand_walk_sit.requests" --ticks "$ticks" \
     >"$1.out" 2>"$1.err" || { tail -20 "$1.err" >&2; fail "legd exited with $?"; }
 }
-commands() {  # the command frames (id 0x080 + node) in order, without timestamps
-  awk '{ split($3, f, "#"); id = f[1]; if (id ~ /^08/) print $2, $3 }' "$1"
-}
-
 # 1. Record a run with the simulated robot.
 "$build/tools/sim_can/legd-sim" --config "$src/config/legd.yaml" --iface-prefix vcan --start lying \
   >"$work/sim.out" 2>"$work/sim.err" &
@@ -52,7 +48,7 @@ control=$(awk '/FIGURE daemon.control_ticks/ { print $3 }' "$work/run1.out")
 
 # 2. Replay the recorded replies and record the daemon again.
 chrt -f 85 "$build/tools/canlog/legd-can-replay" --match tick --idle-exit 5 \
-  --iface vcan0=can0 --iface vcan1=can1 --iface vcan2=can2 --iface vcan3=can3 \
+  "${ifaces[@]}" \
   "$work/recorded.log" >"$work/replay.out" 2>"$work/replay.err" &
 replay=$!
 sleep 1
@@ -64,16 +60,6 @@ sleep 0.5
 kill -INT "$rec"; wait "$rec"
 kill -INT "$replay"; wait "$replay"
 
-commands "$work/recorded.log" >"$work/recorded.cmd"
-commands "$work/replayed.log" >"$work/replayed.cmd"
-n1=$(wc -l <"$work/recorded.cmd")
-n2=$(wc -l <"$work/replayed.cmd")
-echo "FIGURE replay.commands_recorded $n1 count"
-echo "FIGURE replay.commands_replayed $n2 count"
-[ "$n1" -gt $((ticks * 12 / 2)) ] || fail "only $n1 command frames recorded"
-if ! diff -q "$work/recorded.cmd" "$work/replayed.cmd" >/dev/null; then
-  diff "$work/recorded.cmd" "$work/replayed.cmd" | head -20 >&2
-  fail "the replayed run sent other commands"
-fi
-echo "FIGURE replay.commands_identical 1 bool"
+same_commands "$work/recorded.log" "$work/replayed.log" replay $((ticks * 12 / 2))
+n2=$(commands_of "$work/replayed.log" | wc -l)
 echo "replay_test: PASS: $n2 command frames identical (daemon control ticks $control)"

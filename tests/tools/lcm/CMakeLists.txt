@@ -11,8 +11,8 @@ if(TARGET legd_lcm_tools)
   legd_target_defaults(legd_lcm_tools_test_support)
 
   # Argument parsing, names, safe decoding and summaries, without LCM traffic.
-  legd_add_test(test_lcm_tools_lib SOURCES lib_test.cpp LIBS legd_lcm_tools_test_support
-                LABELS lcm_tools)
+  legd_add_test(test_lcm_tools_lib SOURCES lib_test.cpp log_reader_test.cpp
+                LIBS legd_lcm_tools_test_support LABELS lcm_tools)
 
   set(legd_lcm_tool_exes
     LEGD_SPY_EXE="$<TARGET_FILE:legd-spy>"
@@ -31,4 +31,7 @@ if(TARGET legd_lcm_tools)
                 LIBS legd_lcm_tools_test_support TIMEOUT 120 LABELS lcm lcm_tools)
   target_compile_definitions(test_lcm_tools_plot PRIVATE ${legd_lcm_tool_exes})
   add_dependencies(test_lcm_tools_plot legd-plot)
+
+  # lcm-spy's view of legd's types (legd-msgs.jar), headless.
+  add_subdirectory(java)
 endif()

@@ -152,19 +152,34 @@ TEST_F(LegdCtl, WaitModeTimesOutWithStatus1) {
   EXPECT_THAT(r.err, HasSubstr("daemon mode not CONTROL within 0.5 s (last seen: DAMPING)"));
 }
 
+// A request lost on the way (UDP; or refused as stale by a loaded daemon) goes out again
+// while legd-ctl waits: same request_id, a fresh utime, and the mode is reached.
+TEST_F(LegdCtl, WaitModeSendsAgainWhatWasLost) {
+  daemon_->lose_modes = 1;
+  const auto r = ctl({"--wait-mode", "stand_up", "--timeout", "5", "stand"});
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_THAT(r.out, HasSubstr("daemon mode STAND_UP"));
+  EXPECT_THAT(r.out, HasSubstr("STAND_UP sent 2 times"));
+  const auto modes = daemon_->modes();
+  ASSERT_EQ(modes.size(), 2U);
+  EXPECT_EQ(modes[0].request_id, modes[1].request_id);
+  EXPECT_GT(modes[1].utime, modes[0].utime);
+}
+
 TEST_F(LegdCtl, BadInputIsAUsageErrorAndSendsNothing) {
   expect_usage_errors(
       LEGD_CTL_EXE,
       {
           {{"fly"}, "unknown command 'fly'"},
-          {{}, "no command"},
-          {{"walk", "--vx", "fast", "--duration", "1"}, "--vx: not a number: 'fast'"},
-          {{"walk", "--vx", "0.2"}, "walk needs --duration S"},
-          {{"walk", "--duration", "0"}, "--duration: seconds must be > 0"},
-          {{"stand", "--vx", "0.2"}, "--vx is for walk only"},
+          {{}, "no command given"},
+          {{"walk", "--vx", "fast", "--duration", "1"}, "--vx: 'fast' is not a number"},
+          {{"walk", "--vx", "nan", "--duration", "1"}, "--vx: 'nan' is not a finite number"},
+          {{"walk", "--vx", "0.2"}, "--duration is required"},
+          {{"walk", "--duration", "0"}, "--duration: '0' must be > 0"},
+          {{"stand", "--vx", "0.2"}, "not expected: 0.2 --vx"},
           {{"--wait-mode", "flying", "stand"}, "--wait-mode: unknown daemon mode 'flying'"},
-          {{"--timeout", "2", "stand"}, "--timeout is for --wait-mode"},
-          {{"stand", "now"}, "unexpected argument 'now'"},
+          {{"--timeout", "2", "stand"}, "--timeout requires --wait-mode"},
+          {{"stand", "now"}, "not expected: now"},
       });
   EXPECT_TRUE(daemon_->modes().empty());
 }

@@ -1,11 +1,11 @@
-// legd::lcm_tools without the network: argument parsing, enumeration names, decoding
+// legd::lcm_tools without the network: enumeration names, decoding
 // any legd message safely (malformed bytes included) and the summaries and dumps.
 
 #include "encode.hpp"
 
-#include <legd/lcm_tools/args.hpp>
 #include <legd/lcm_tools/messages.hpp>
 #include <legd/lcm_tools/names.hpp>
+#include <legd/lcm_tools/progress.hpp>
 #include <legd/lcm_tools/summary.hpp>
 
 #include <legd/lcm/defaults.hpp>
@@ -23,7 +23,6 @@ using namespace legd::lcm_tools;
 using legd::lcm_tools::testing::encode;
 using legd::lcm_tools::testing::kEventSourceLengthOffset;
 using ::testing::HasSubstr;
-using ::testing::ThrowsMessage;
 
 legd_msgs::event_t sample_event() {
   legd_msgs::event_t e{};
@@ -34,88 +33,6 @@ legd_msgs::event_t sample_event() {
   e.source = "drivers/can0/LF_KFE";
   e.text = "over temperature";
   return e;
-}
-
-std::vector<const char*> argv_of(const std::vector<const char*>& args) {
-  std::vector<const char*> argv = {"tool"};
-  argv.insert(argv.end(), args.begin(), args.end());
-  return argv;
-}
-
-TEST(LcmToolsArgs, NumbersAreWholeAndFinite) {
-  EXPECT_DOUBLE_EQ(parse_double("-0.25", "x"), -0.25);
-  EXPECT_DOUBLE_EQ(parse_double("1e3", "x"), 1000.0);
-  EXPECT_THAT([] { (void)parse_double("abc", "--vx"); },
-              ThrowsMessage<UsageError>(HasSubstr("--vx: not a number: 'abc'")));
-  EXPECT_THROW((void)parse_double("1.5x", "x"), UsageError);
-  EXPECT_THROW((void)parse_double("", "x"), UsageError);
-  EXPECT_THROW((void)parse_double("nan", "x"), UsageError);
-  EXPECT_THROW((void)parse_double("inf", "x"), UsageError);
-  EXPECT_THROW((void)parse_double("1e999", "x"), UsageError);
-  EXPECT_THROW((void)parse_seconds("0", "--timeout"), UsageError);
-  EXPECT_THROW((void)parse_seconds("-1", "--timeout"), UsageError);
-  EXPECT_EQ(parse_count("12", "--count"), 12);
-  EXPECT_THROW((void)parse_count("0", "--count"), UsageError);
-  EXPECT_THROW((void)parse_count("2.5", "--count"), UsageError);
-}
-
-TEST(LcmToolsArgs, OptionsAnywhereNegativeNumbersArePositional) {
-  double vx = 0.0;
-  double duration = 0.0;
-  bool once = false;
-  std::string url;
-  ArgParser args;
-  args.number("--vx", &vx, "M/S", "");
-  args.seconds("--duration", &duration, "");
-  args.flag("--once", &once, "");
-  args.text("--url", &url, "URL", "");
-  const auto argv = argv_of({"set", "--vx", "-0.5", "name", "-1.5", "--duration=2", "--once",
-                             "--url", "udpm://x", "--", "--not-an-option"});
-  const auto positional = args.parse(static_cast<int>(argv.size()), argv.data());
-  EXPECT_EQ(positional, (std::vector<std::string>{"set", "name", "-1.5", "--not-an-option"}));
-  EXPECT_DOUBLE_EQ(vx, -0.5);
-  EXPECT_DOUBLE_EQ(duration, 2.0);
-  EXPECT_TRUE(once);
-  EXPECT_EQ(url, "udpm://x");
-  EXPECT_TRUE(args.given("--vx"));
-}
-
-TEST(LcmToolsArgs, HelpComesAfterTheLineParsedAndListsTheOptions) {
-  double vx = 0.0;
-  ArgParser args;
-  args.number("--vx", &vx, "M/S", "forward velocity");
-  const auto help = argv_of({"--vx", "1", "--help"});
-  try {
-    (void)args.parse(static_cast<int>(help.size()), help.data());
-    ADD_FAILURE() << "no HelpRequested";
-  } catch (const HelpRequested& h) {
-    EXPECT_EQ(h.options,
-              "  --vx M/S              forward velocity\n"
-              "  -h, --help            this text\n");
-  }
-  const auto bad = argv_of({"--vx", "x", "-h"});
-  EXPECT_THROW((void)args.parse(static_cast<int>(bad.size()), bad.data()), UsageError);
-}
-
-TEST(LcmToolsArgs, BadCommandLinesSayWhy) {
-  const auto parse = [](std::vector<const char*> args) {
-    double vx = 0.0;
-    bool once = false;
-    ArgParser parser;
-    parser.number("--vx", &vx, "M/S", "");
-    parser.flag("--once", &once, "");
-    const auto argv = argv_of(args);
-    (void)parser.parse(static_cast<int>(argv.size()), argv.data());
-  };
-  EXPECT_THAT([&] { parse({"--fast"}); },
-              ThrowsMessage<UsageError>(HasSubstr("unknown option '--fast'")));
-  EXPECT_THAT([&] { parse({"--vx"}); }, ThrowsMessage<UsageError>(HasSubstr("--vx needs a value")));
-  EXPECT_THAT(
-      [&] {
-        parse({"--vx", "fast"});
-      },
-      ThrowsMessage<UsageError>(HasSubstr("not a number")));
-  EXPECT_THAT([&] { parse({"--once=1"}); }, ThrowsMessage<UsageError>(HasSubstr("takes no value")));
 }
 
 TEST(LcmToolsNames, ModesBothWays) {
@@ -207,6 +124,37 @@ TEST(LcmToolsSummary, KeyFieldsOfEachTelemetryType) {
   EXPECT_THAT(summary(status), HasSubstr("contacts S---"));  // STANCE, then 3 x SWING
 }
 
+// can_health_t (issue 14's bus health): the channel names it, the summary gives each bus's
+// controller state and counts and the trouble only where there is some, the dump names
+// the states.
+TEST(LcmToolsSummary, CanHealthPerBus) {
+  EXPECT_EQ(channel_type(legd::msgs::channel::kCanHealth), "can_health_t");
+  legd_msgs::can_health_t h{};
+  h.num_buses = 2;
+  h.bus_name = {"can0", "can1"};
+  h.state = {legd_msgs::can_health_t::STATE_ERROR_ACTIVE, legd_msgs::can_health_t::STATE_BUS_OFF};
+  h.tx_fail_run = {0, 40};
+  for (auto* v : {&h.tx_frames, &h.tx_dropped, &h.tx_no_buffer, &h.tx_would_block, &h.tx_errors, &h.rx_frames,
+                  &h.rx_overflow, &h.rx_error_frames, &h.rx_bad_frames, &h.rx_errors, &h.bus_off, &h.error_passive,
+                  &h.error_warning, &h.controller_overflow}) {
+    *v = {0, 0};
+  }
+  h.rx_frames = {1200, 3};
+  h.tx_frames = {1200, 0};
+  h.rx_error_frames = {0, 2};
+  h.bus_off = {0, 1};
+  EXPECT_EQ(summary(h), "can0 ERROR_ACTIVE rx 1200 tx 1200, can1 BUS_OFF rx 3 tx 0 "
+                        "(dropped 0 overflow 0 error frames 2 bus-off 1)");
+  const auto bytes = encode(h);
+  const auto decoded = summarize_message(legd::msgs::channel::kCanHealth, bytes.data(), bytes.size());
+  EXPECT_TRUE(decoded.ok);
+  EXPECT_EQ(decoded.summary, summary(h));
+  std::ostringstream out;
+  print_fields(out, h);
+  EXPECT_THAT(out.str(), HasSubstr("state: [0 3] (ERROR_ACTIVE BUS_OFF)\n"));
+  EXPECT_THAT(out.str(), HasSubstr("controller_overflow: [0 0]\n"));
+}
+
 TEST(LcmToolsSummary, DumpHasEveryField) {
   legd_msgs::joint_command_t command{};
   command.tick = 5;
@@ -222,6 +170,40 @@ TEST(LcmToolsSummary, DumpHasEveryField) {
   EXPECT_EQ(out.str(),
             "utime: 0\ntick: 5\nnum_joints: 2\nmode: [3 0] (TORQUE OFF)\ntau: [1.5 -2]\n"
             "q: [0.1 0.2]\ndq: [0 0]\nkp: [10 20]\nkd: [1 2]\n");
+}
+
+}  // namespace
+
+namespace {
+
+legd_msgs::robot_state_t progress_state(std::int64_t tick, std::int8_t mode, double x, double y) {
+  legd_msgs::robot_state_t s{};
+  s.tick = tick;
+  s.daemon_mode = mode;
+  s.base_valid = 1;
+  s.base_position[0] = x;
+  s.base_position[1] = y;
+  return s;
+}
+
+TEST(LcmToolsProgress, RobotTimeModeDistanceSinceControlAndTickRate) {
+  legd::lcm_tools::ProgressMeter meter;
+  EXPECT_EQ(meter.line(0.0), std::nullopt);  // nothing heard yet
+  meter.on_state(progress_state(400, 1, 0.10, 0.0));
+  EXPECT_EQ(meter.line(10.0), "progress: robot 1.00 s, DAMPING, x 0.100 m, moved 0.000 m");
+  meter.on_state(progress_state(1300, 3, 0.20, 0.0));  // CONTROL begins at x 0.2
+  meter.on_state(progress_state(1400, 3, 0.50, 0.40));
+  // 1000 ticks in 10 s of wall clock (a lock-step run): 100 ticks/s, robot time 3.5 s.
+  EXPECT_EQ(meter.line(20.0), "progress: robot 3.50 s, CONTROL, x 0.500 m, moved 0.500 m, 100 ticks/s");
+  legd_msgs::loop_timing_t timing{};
+  timing.period_target_us = 5000;  // a 200 Hz daemon
+  meter.on_timing(timing);
+  meter.on_state(progress_state(1600, 4, 0.50, 0.40));
+  EXPECT_EQ(meter.line(22.0), "progress: robot 8.00 s, SIT_DOWN, x 0.500 m, moved 0.500 m, 100 ticks/s");
+  auto invalid = progress_state(1700, 1, 0.0, 0.0);
+  invalid.base_valid = 0;
+  meter.on_state(invalid);
+  EXPECT_EQ(meter.line(23.0), "progress: robot 8.50 s, DAMPING, x -, 100 ticks/s");
 }
 
 }  // namespace

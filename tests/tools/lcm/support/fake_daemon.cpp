@@ -119,7 +119,10 @@ void FakeDaemon::on_set(const lcm::ReceiveBuffer* buffer, const std::string&) {
   for (auto& p : params_) {
     if (p.name != request.name) continue;
     ack.value = p.current_value;
-    if (std::llabs(now - request.utime) > kMaxRequestAgeUs) {
+    if (stale_sets > 0) {
+      --stale_sets;
+      ack.reason = "stale: utime " + std::to_string(request.utime) + " is 1557751 us old (limit 500000 us)";
+    } else if (std::llabs(now - request.utime) > kMaxRequestAgeUs) {
       ack.reason = "stale or future request";
     } else if (!(request.value >= p.min_value && request.value <= p.max_value)) {
       ack.reason =
@@ -142,6 +145,10 @@ void FakeDaemon::on_mode(const lcm::ReceiveBuffer* buffer, const std::string&) {
   if (!legd::msgs::try_decode(buffer->data, buffer->data_size, request)) return;
   std::lock_guard lock(mutex_);
   modes_.push_back(request);
+  if (lose_modes > 0) {
+    --lose_modes;
+    return;
+  }
   if (!follow_modes || request.requested_mode == mode_) return;
   mode_ = request.requested_mode;
   legd_msgs::event_t event{};
