@@ -2,6 +2,20 @@
 # Runs lcm-gen on one .lcm file and checks that it wrote the header the build expects:
 # lcm-gen names its output after the struct, not the file, so a mismatch would otherwise
 # surface only as a missing #include in some consumer.
+#
+# Then it hardens the generated decode (lcmtypes/README.md, "Receiving safely"), because
+# lcm-gen 1.3.1 trusts the length fields of what it decodes:
+#   - a string's int32 length is only checked against the bytes left: 0 or a negative
+#     length reaches std::string::assign(p, length - 1) (std::length_error; INT_MIN - 1
+#     is a signed overflow, found by the fuzzer under UBSan);
+#   - an array's count goes straight into std::vector::resize (a count of 2^29 asks for
+#     4 GiB, a negative one throws), and __*_decode_array computes count * element size
+#     in an int, which wraps for counts above 2^28 and then reads past the buffer.
+# Each string decode gets `length < 1 ||` in front of its bounds check, and each resize a
+# check that the count is >= 0, no more than the bytes left (every element takes at least
+# one) and below 2^28; a message failing them decodes as -1 like any other bad message.
+# If lcm-gen's output does not have the expected shape (another lcm version), the build
+# stops here rather than use unhardened code.
 file(REMOVE ${HEADER})
 execute_process(
   COMMAND ${LCM_GEN} --cpp --cpp-std c++11 --cpp-hpath ${OUT_DIR} ${SOURCE}
@@ -14,3 +28,31 @@ if(NOT EXISTS ${HEADER})
     "lcm-gen did not write ${HEADER}: ${SOURCE} must declare exactly the struct its file "
     "is named after, in the package the build expects (see lcmtypes/README.md)")
 endif()
+
+file(READ ${HEADER} text)
+string(REGEX MATCHALL "\\.assign\\(" assigns "${text}")
+string(REGEX MATCHALL "\\.resize\\(" resizes "${text}")
+list(LENGTH assigns num_strings)
+list(LENGTH resizes num_arrays)
+
+set(length "[A-Za-z0-9_]+")
+string(REGEX REPLACE "if\\((${length}) > maxlen - pos\\) return -1;"
+       "if(\\1 < 1 || \\1 > maxlen - pos) return -1;  /* legd: length >= 1 */" text "${text}")
+set(count "this->[A-Za-z0-9_]+")
+set(vector "this->[A-Za-z0-9_]+(\\[[A-Za-z0-9_]+\\])*")
+string(REGEX REPLACE "\n([ ]*)(${vector})\\.resize\\((${count})\\);"
+       "\n\\1if(\\4 < 0 || \\4 > maxlen - pos || \\4 > 0x0FFFFFFF) return -1;  /* legd: count */\n\\1\\2.resize(\\4);"
+       text "${text}")
+
+string(REGEX MATCHALL "legd: length >= 1" strings_checked "${text}")
+string(REGEX MATCHALL "legd: count" arrays_checked "${text}")
+list(LENGTH strings_checked num_strings_checked)
+list(LENGTH arrays_checked num_arrays_checked)
+if(NOT num_strings_checked EQUAL num_strings OR NOT num_arrays_checked EQUAL num_arrays)
+  message(FATAL_ERROR
+    "run_lcm_gen.cmake: ${HEADER}: hardened ${num_strings_checked} of ${num_strings} string "
+    "decodes and ${num_arrays_checked} of ${num_arrays} array decodes; lcm-gen's output is "
+    "not what this script expects (lcm-gen 1.3.1), so it cannot be made safe to decode "
+    "untrusted bytes. Adapt the patterns in lcmtypes/run_lcm_gen.cmake.")
+endif()
+file(WRITE ${HEADER} "${text}")

@@ -5,6 +5,7 @@
 
 #include <legd/lcm/decode.hpp>
 #include <legd/lcm/defaults.hpp>
+#include <legd/testing/alloc_counter.hpp>
 #include <legd/testing/paths.hpp>
 
 #include <gmock/gmock.h>
@@ -88,6 +89,52 @@ TEST(Codec, TryDecodeSurvivesAMalformedStringLength) {
     bad[kNameLength + 3] = static_cast<std::uint8_t>(length);
     legd_msgs::param_set_t received{};
     EXPECT_FALSE(legd::msgs::try_decode(bad.data(), bad.size(), received)) << "length " << length;
+  }
+}
+
+// The generated decode itself refuses them (lcmtypes/run_lcm_gen.cmake hardens it):
+// returns -1, throws nothing, allocates nothing huge. INT_MIN is the length the fuzzer
+// found (lcm-gen's `length - 1` overflowed; UBSan stopped there).
+TEST(Codec, DecodeRefusesBadStringLengthsWithoutThrowing) {
+  const auto good = encode(legd::testing::sample_param_set());
+  constexpr std::size_t kNameLength = 24;
+  for (const std::uint32_t length : {0u, 0xffffffffu, 0xfffffffbu, 0x80000000u /* INT_MIN */, 0x7fffffffu}) {
+    auto bad = good;
+    for (int i = 0; i < 4; ++i) bad[kNameLength + static_cast<std::size_t>(i)] = static_cast<std::uint8_t>(length >> (24 - 8 * i));
+    legd_msgs::param_set_t received{};
+    int result = 0;
+    EXPECT_NO_THROW(result = received.decode(bad.data(), 0, static_cast<int>(bad.size()))) << "length " << length;
+    EXPECT_EQ(result, -1) << "length " << length;
+  }
+}
+
+// An array count that is negative, larger than the bytes left, or so large that
+// count * element size wraps an int (2^29 doubles = 2^32 bytes) is refused before any
+// std::vector is sized by it.
+TEST(Codec, DecodeRefusesBadArrayCountsWithoutAllocating) {
+  const auto state = encode(legd::testing::sample_robot_state(12));
+  const auto list = encode(legd::testing::sample_param_list(3));
+  // robot_state_t: fingerprint 8, utime 8, tick 8, daemon_mode 1, then num_joints.
+  // param_list_t: fingerprint 8, utime 8, then num_params.
+  for (const std::uint32_t count : {0xffffffffu, 0x80000000u, 0x20000000u, 0x10000000u, 0x7fffffffu, 13u}) {
+    auto bad_state = state;
+    auto bad_list = list;
+    for (int i = 0; i < 4; ++i) {
+      const auto byte = static_cast<std::uint8_t>(count >> (24 - 8 * i));
+      bad_state[25 + static_cast<std::size_t>(i)] = byte;
+      bad_list[16 + static_cast<std::size_t>(i)] = byte;
+    }
+    legd::testing::AllocationCounter allocations;
+    legd_msgs::robot_state_t s{};
+    legd_msgs::param_list_t l{};
+    int rs = 0, rl = 0;
+    EXPECT_NO_THROW(rs = s.decode(bad_state.data(), 0, static_cast<int>(bad_state.size()))) << count;
+    EXPECT_NO_THROW(rl = l.decode(bad_list.data(), 0, static_cast<int>(bad_list.size()))) << count;
+    EXPECT_LT(rs, 0) << "num_joints " << count;
+    EXPECT_LT(rl, 0) << "num_params " << count;
+    if (count != 13u) {
+      EXPECT_EQ(allocations.allocations(), 0u) << "count " << count;
+    }
   }
 }
 
