@@ -263,7 +263,6 @@ class DaemonCore {
   std::array<drivers::JointCommand, drivers::kMaxJoints> commands_{};
   TelemetryRecord record_{};
   RunTotals totals_;
-  std::uint64_t pending_telemetry_drops_ = 0;
   // Re-arm (docs/can-protocol.md): commands carry ARM only from an accepted STAND_UP
   // until every drive reports armed (at most kArmTicks); outside that window a drive
   // that reports "not armed" in STAND_UP, CONTROL or SIT_DOWN is a drive fault.
