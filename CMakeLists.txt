@@ -16,6 +16,7 @@ set(LEGD_COMPONENTS "common;lcmtypes;config;dynamics;drivers;controllers;daemon;
 
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
+include(LegdSanitize)
 include(LegdTargets)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)

@@ -15,6 +15,7 @@ function(legd_target_defaults target)
   if(LEGD_NATIVE)
     target_compile_options(${target} PRIVATE -march=native)
   endif()
+  legd_sanitize_target(${target})  # cmake/LegdSanitize.cmake
 endfunction()
 
 # legd_add_library(<name> [STATIC|SHARED|INTERFACE] SOURCES ... [DEPS ...] [PRIVATE_DEPS ...])

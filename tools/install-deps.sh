@@ -19,6 +19,8 @@ packages=(
   can-utils
   user-mode-linux kmod iproute2
   gnuplot-nox
+  # the extra configurations of `legd.sh test --all`: ASan+UBSan with libFuzzer, TSan
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()

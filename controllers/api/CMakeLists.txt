@@ -21,7 +21,11 @@ function(legd_add_controller_plugin target)
   add_library(${target} MODULE ${ARG_SOURCES})
   legd_target_defaults(${target})
   target_link_libraries(${target} PRIVATE legd::controller_api ${ARG_DEPS})
-  target_link_options(${target} PRIVATE LINKER:-z,defs)
+  # -z defs: every symbol resolved at link time. Not in a sanitizer build, where the
+  # sanitizer's runtime is linked into the executable only and the plugin refers to it.
+  if(NOT LEGD_SANITIZE)
+    target_link_options(${target} PRIVATE LINKER:-z,defs)
+  endif()
   if(NOT ARG_NO_ENTRY)
     target_link_options(${target} PRIVATE LINKER:--version-script=${map})
     set_property(TARGET ${target} APPEND PROPERTY LINK_DEPENDS ${map})

@@ -50,7 +50,14 @@ std::set<std::string> exported_symbols(const std::string& path) {
       if (sym.st_shndx == SHN_UNDEF || sym.st_name == 0) continue;
       if (bind != STB_GLOBAL && bind != STB_WEAK && bind != STB_GNU_UNIQUE) continue;
       if (vis != STV_DEFAULT && vis != STV_PROTECTED) continue;
-      names.insert(bytes.data() + strtab.sh_offset + sym.st_name);
+      const std::string name = bytes.data() + strtab.sh_offset + sym.st_name;
+#if defined(LEGD_UBSAN)
+      // UBSan's -fsanitize=function gives every function type called through a pointer a
+      // typeinfo of default visibility (_ZTIF..., its name _ZTSF...): the sanitizer's
+      // symbols, not the plugin's (LEGD_UBSAN: cmake/LegdSanitize.cmake).
+      if (name.rfind("_ZTIF", 0) == 0 || name.rfind("_ZTSF", 0) == 0) continue;
+#endif
+      names.insert(name);
     }
   }
   return names;

@@ -1,11 +1,31 @@
-// Interposes the C heap entry points and counts calls per thread while an
-// AllocationCounter is alive. glibc exports __libc_* aliases of its allocator, which the
-// hooks forward to, so no dlsym (which itself allocates) is needed.
+// Counts heap allocations per thread while an AllocationCounter is alive.
+//
+// Normal builds interpose the C heap entry points: glibc exports __libc_* aliases of its
+// allocator, which the hooks forward to, so no dlsym (which itself allocates) is needed.
+//
+// Sanitizer builds (LEGD_SANITIZE) must not: ASan and TSan replace malloc *and* operator
+// new with their own allocator, and an executable that defines malloc takes malloc away
+// from them while operator new still goes to theirs, which this interposer then never
+// sees (every "zero allocations" test would pass whatever the code did). There the
+// sanitizer's own hooks count instead: __sanitizer_install_malloc_and_free_hooks, called
+// for every allocation of its allocator, operator new included.
 #include "legd/testing/alloc_counter.hpp"
 
 #include <cerrno>
 #include <cstddef>
 
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define LEGD_ALLOC_COUNTER_HOOKS 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define LEGD_ALLOC_COUNTER_HOOKS 1
+#endif
+
+#if defined(LEGD_ALLOC_COUNTER_HOOKS)
+#include <sanitizer/allocator_interface.h>
+#else
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t n, std::size_t size);
@@ -13,6 +33,7 @@ void* __libc_realloc(void* ptr, std::size_t size);
 void* __libc_memalign(std::size_t alignment, std::size_t size);
 void __libc_free(void* ptr);
 }
+#endif
 
 namespace {
 
@@ -30,6 +51,19 @@ inline void count_allocation() {
 }
 
 }  // namespace
+
+#if defined(LEGD_ALLOC_COUNTER_HOOKS)
+
+namespace {
+void on_malloc(const volatile void* /*ptr*/, std::size_t /*size*/) { count_allocation(); }
+void on_free(const volatile void* ptr) {
+  if (ptr != nullptr && counts.depth > 0) ++counts.deallocations;
+}
+// Installed before main (the counter is only used from tests' bodies).
+[[maybe_unused]] const int installed = __sanitizer_install_malloc_and_free_hooks(&on_malloc, &on_free);
+}  // namespace
+
+#else
 
 extern "C" {
 
@@ -74,6 +108,8 @@ __attribute__((visibility("default"))) void free(void* ptr) {
 }
 
 }  // extern "C"
+
+#endif  // LEGD_ALLOC_COUNTER_HOOKS
 
 namespace legd::testing {
 

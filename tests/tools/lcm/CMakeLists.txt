@@ -21,7 +21,7 @@ if(TARGET legd_lcm_tools)
     LEGD_PLOT_EXE="$<TARGET_FILE:legd-plot>")
   foreach(tool IN ITEMS tune ctl spy)
     legd_add_test(test_lcm_tools_${tool} SOURCES ${tool}_test.cpp
-                  LIBS legd_lcm_tools_test_support NETNS TIMEOUT 120 LABELS lcm_tools)
+                  LIBS legd_lcm_tools_test_support NETNS TIMEOUT 120 LABELS lcm_tools threads)
     target_compile_definitions(test_lcm_tools_${tool} PRIVATE ${legd_lcm_tool_exes})
     add_dependencies(test_lcm_tools_${tool} legd-${tool})
   endforeach()
