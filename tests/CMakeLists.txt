@@ -5,3 +5,5 @@ foreach(component IN LISTS LEGD_COMPONENTS)
     add_subdirectory(${component})
   endif()
 endforeach()
+# Across components: the fuzz targets (tests/fuzz).
+add_subdirectory(fuzz)
