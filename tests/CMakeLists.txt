@@ -5,5 +5,6 @@ foreach(component IN LISTS LEGD_COMPONENTS)
     add_subdirectory(${component})
   endif()
 endforeach()
-# Across components: the fuzz targets (tests/fuzz).
+# Across components: the fuzz targets (tests/fuzz) and the soak (tests/soak).
 add_subdirectory(fuzz)
+add_subdirectory(soak)

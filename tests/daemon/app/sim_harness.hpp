@@ -6,6 +6,7 @@
 // Deterministic: the same commands give the same run. For tests and the tick benchmark.
 #include <atomic>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -25,18 +26,25 @@ namespace legd::testing {
 
 class DaemonSim {
  public:
+  /// What the daemon's RobotInterface is given as its buses: by default the host ends of
+  /// the in-memory set; a test may put its own CanBus in between (tests/soak's fault
+  /// injection), which must outlive the DaemonSim.
+  using HostSide = std::function<std::vector<drivers::CanBus*>(drivers::InMemoryBusSet&)>;
+
   /// `plugin`: path of a controller plugin; `plugin_config` its YAML ("" for none).
   /// The plugin runs on the daemon's plugin worker (PluginRunner), as in legd, with a
   /// budget of `options` (default: 10 s, so that a loaded test machine, where a worker
   /// thread without real-time priority was seen preempted for 188 ms, never makes a
   /// healthy plugin overrun; the containment tests set their own).
   DaemonSim(const config::Config& config, const std::string& plugin, const std::string& plugin_config,
-            bool lying = true, daemon::CoreOptions options = {10'000'000, 0}, bool worker = true)
+            bool lying = true, daemon::CoreOptions options = {10'000'000, 0}, bool worker = true,
+            const HostSide& host_side = {})
       : config_(config) {
     robot_ = std::make_unique<sim::SimRobot>(sim::sim_config_from(config_));
     robot_->reset(lying ? robot_->lying_state() : robot_->standing_state());
     buses_ = std::make_unique<drivers::InMemoryBusSet>(config_.can.buses.size());
-    interface_ = std::make_unique<drivers::RobotInterface>(config_, buses_->host_ptrs);
+    const std::vector<drivers::CanBus*> host = host_side ? host_side(*buses_) : buses_->host_ptrs;
+    interface_ = std::make_unique<drivers::RobotInterface>(config_, host);
     sim_ = std::make_unique<sim_can::SimCanRobot>(config_, *robot_, buses_->device_ptrs);
     model_ = std::make_unique<dynamics::Model>(dynamics::model_from_urdf_file(config_.robot.urdf.string()));
     const legd_robot_info info = daemon::robot_info_from(config_);
@@ -143,6 +151,7 @@ class DaemonSim {
   }
 
   daemon::DaemonCore& core() { return *core_; }
+  drivers::RobotInterface& robot_interface() { return *interface_; }
   sim::SimRobot& robot() { return *robot_; }
   sim_can::SimCanRobot& sim() { return *sim_; }
   /// Both ends of every bus (the host's: the daemon's RobotInterface).
