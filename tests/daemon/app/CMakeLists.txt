@@ -25,3 +25,12 @@ legd_daemon_sim_test(test_plugin_containment plugin_containment_test.cpp)
 legd_add_test(test_lcm_sources SOURCES lcm_source_test.cpp LIBS legd::daemon_app NETNS TIMEOUT 60 LABELS daemon)
 # The systemd watchdog means "the loop is alive": a fake NOTIFY_SOCKET counts WATCHDOG=1.
 legd_add_test(test_loop_watchdog SOURCES loop_watchdog_test.cpp LIBS legd::daemon_app TIMEOUT 60 LABELS daemon)
+
+# The daemon's threads together (the tick, the LCM threads, reloads from the main thread):
+# label threads, for the TSan job; over udpm inside tools/netns-run's namespace.
+legd_add_test(test_daemon_threads SOURCES threads_test.cpp
+  LIBS legd::daemon_app legd::sim_can legd::sim legd::dynamics_urdf legd::test_support
+  NETNS LABELS daemon threads TIMEOUT 600)
+target_compile_definitions(test_daemon_threads PRIVATE LEGD_TEST_IMPEDANCE_QP=""
+                           LEGD_TEST_HOLD_FAULT="$<TARGET_FILE:test_plugin_hold_fault>")
+add_dependencies(test_daemon_threads test_plugin_hold_fault)
