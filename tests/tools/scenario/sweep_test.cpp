@@ -113,5 +113,15 @@ TEST(Sweep, BadKeysAndPathsAreErrorsWithTheirPlace) {
               HasSubstr(":12:49: commands[1].vx: expected a number, got 'fast'"));
 }
 
+// A grid too large to read is an error at the axis that makes it so (found writing the fuzz target of the
+// loader: ranges of count 100000 on two axes made load_sweep read 10^10 cases).
+TEST(Sweep, AGridOfMoreThanTheBoundIsAnError) {
+  EXPECT_THAT(error_of("sweep:\n  grid:\n    - {name: a, set: seed, range: {from: 0, step: 1, count: 10001}}\n"),
+              HasSubstr(":12:7: sweep.grid[0]: the grid has 10001 cases with this axis, more than 10000"));
+  EXPECT_THAT(error_of("sweep:\n  grid:\n    - {name: a, set: seed, range: {from: 0, step: 1, count: 100}}\n"
+                       "    - {name: b, set: 'commands[1].vx', range: {from: 0, step: 0.001, count: 101}}\n"),
+              HasSubstr(":13:7: sweep.grid[1]: the grid has 10100 cases with this axis"));
+}
+
 }  // namespace
 }  // namespace legd::scenario

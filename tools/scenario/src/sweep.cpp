@@ -193,6 +193,11 @@ SweepSpec read_spec(const Value& v, bool short_run) {
       for (const auto& other : spec.grid)
         if (other.name == axis.name) a.fail("axis '" + axis.name + "' is defined twice");
       spec.grid.push_back(axis);
+      std::size_t cases = 1;  // <= kMaxSweepCases before each product: no overflow
+      for (const auto& g : spec.grid) cases *= g.values.size();
+      if (cases > kMaxSweepCases)
+        a.fail("the grid has " + std::to_string(cases) + " cases with this axis, more than " +
+               std::to_string(kMaxSweepCases) + " (a sweep reads every case before it runs one)");
     });
     if (auto x = m.optional("min_pass_rate")) spec.min_pass_rate = x->as_double(0.0, 100.0);
     if (auto x = m.optional("case_csv")) spec.case_csv = x->as_choice({"none", "failing", "all"});

@@ -9,6 +9,7 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <cstddef>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -40,6 +41,10 @@ struct Case {
   std::vector<std::string> values;  ///< per axis, its label
   Scenario scenario;
 };
+
+/// The most cases a sweep may have: every case is read (and held) before the first runs,
+/// and a grid of ranges with count 100000 each would otherwise never finish reading.
+inline constexpr std::size_t kMaxSweepCases = 10000;
 
 struct Sweep {
   std::string name;  ///< the scenario name
