@@ -61,14 +61,10 @@ if(TARGET legd_dynamics_urdf)
   legd_add_fuzzer(urdf SOURCES fuzz_urdf.cpp LIBS legd::dynamics_urdf RUNS 20000 DICT urdf.dict
                   SEEDS ${PROJECT_SOURCE_DIR}/config/robot ${PROJECT_SOURCE_DIR}/tests/dynamics/urdf)
 endif()
-# The scenario file loader: part of legd-scenario, so its source is compiled in here.
-set(legd_scenario_src ${PROJECT_SOURCE_DIR}/tools/scenario/src)
-if(TARGET legd-scenario)
-  find_package(yaml-cpp REQUIRED)
-  legd_add_fuzzer(scenario SOURCES fuzz_scenario.cpp ${legd_scenario_src}/scenario.cpp
-                  LIBS yaml-cpp Eigen3::Eigen RUNS 20000 DICT yaml.dict
+# The scenario file loader (and the sweep reader) of legd-scenario.
+if(TARGET legd::scenario_runner)
+  legd_add_fuzzer(scenario SOURCES fuzz_scenario.cpp LIBS legd::scenario_runner RUNS 20000 DICT yaml.dict
                   SEEDS ${PROJECT_SOURCE_DIR}/tools/scenario/scenarios)
-  target_include_directories(fuzz_scenario PRIVATE ${legd_scenario_src})
 endif()
 
 # The generator of corpus/lcm_intake (not built by default; see write_lcm_seeds.cpp).
