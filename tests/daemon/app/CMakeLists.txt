@@ -6,10 +6,11 @@ legd_add_controller_plugin(test_plugin_hold_fault SOURCES plugins/hold_fault.cpp
 legd_add_controller_plugin(test_plugin_misbehave SOURCES plugins/misbehave.cpp)
 
 # A test of the daemon's tick with the simulated robot (sim_harness.hpp) and both plugins.
+# Label threads: the plugin runs on the daemon's plugin worker, handed each call by the tick.
 function(legd_daemon_sim_test name)
   legd_add_test(${name} SOURCES ${ARGN}
     LIBS legd::daemon_app legd::sim_can legd::sim legd::dynamics_urdf legd::test_support
-    LABELS daemon TIMEOUT 600)
+    LABELS daemon threads TIMEOUT 600)
   target_compile_definitions(${name} PRIVATE
     LEGD_TEST_IMPEDANCE_QP="$<TARGET_FILE:impedance_qp>"
     LEGD_TEST_HOLD_FAULT="$<TARGET_FILE:test_plugin_hold_fault>"
@@ -24,7 +25,8 @@ legd_daemon_sim_test(test_plugin_containment plugin_containment_test.cpp)
 # Who may command: the daemon's LCM socket takes datagrams from this host only.
 legd_add_test(test_lcm_sources SOURCES lcm_source_test.cpp LIBS legd::daemon_app NETNS TIMEOUT 60 LABELS daemon)
 # The systemd watchdog means "the loop is alive": a fake NOTIFY_SOCKET counts WATCHDOG=1.
-legd_add_test(test_loop_watchdog SOURCES loop_watchdog_test.cpp LIBS legd::daemon_app TIMEOUT 60 LABELS daemon)
+legd_add_test(test_loop_watchdog SOURCES loop_watchdog_test.cpp LIBS legd::daemon_app TIMEOUT 60
+              LABELS daemon threads)
 
 # The daemon's threads together (the tick, the LCM threads, reloads from the main thread):
 # label threads, for the TSan job; over udpm inside tools/netns-run's namespace.
