@@ -42,3 +42,10 @@ if(TARGET test_plugin_misbehave AND TARGET legd-spy AND TARGET legd-tune)
   legd_daemon_vcan_test(test_daemon_safety_vcan ${CMAKE_CURRENT_SOURCE_DIR}/safety_test.sh ${PROJECT_BINARY_DIR}
                         ${PROJECT_SOURCE_DIR})
 endif()
+
+# Issue 15 over vcan: the daemon SIGSTOPped and SIGKILLed while standing: the drives damp
+# within the watchdog's time and stay so until re-armed; a restart comes back only through
+# DAMPING and STAND_UP. legd-test-dead-host plays the drives' time that goes on.
+legd_add_executable(legd-test-dead-host SOURCES dead_host.cpp DEPS legd::drivers legd::config)
+legd_daemon_vcan_test(test_daemon_kill_vcan ${CMAKE_CURRENT_SOURCE_DIR}/kill_test.sh ${PROJECT_BINARY_DIR}
+                      ${PROJECT_SOURCE_DIR})
