@@ -2,6 +2,7 @@
 #include "check.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fmt/format.h>
 
 #include "legd/drivers/protocol/ids.hpp"
@@ -46,7 +47,11 @@ Checker::Checker(const config::Config& config, const drivers::RobotInterface& ro
 void Checker::fail(const char* invariant, std::uint64_t tick, const std::string& what) {
   ++violations_;
   ++by_name_[invariant];
-  if (first_.size() < 40) first_.push_back(fmt::format("tick {}: {}: {}", tick, invariant, what));
+  if (first_.size() < 40) {
+    first_.push_back(fmt::format("tick {}: {}: {}", tick, invariant, what));
+    // At once too: a long run that is stopped early still shows what it found.
+    std::fprintf(stderr, "legd-soak: violation: %s\n", first_.back().c_str());
+  }
 }
 
 void Checker::check(const TickContext& c) {

@@ -167,9 +167,12 @@ bool FaultyBus::foreign_frame(CanFrame& f) noexcept {
       (void)proto::encode_sync({static_cast<std::uint32_t>(pick(0, 0xFFFFFFFF))}, f);
       return true;
     }
-    case 6: {  // a well-formed reply of a node of the bus, for another tick
+    case 6: {  // a well-formed reply of a node of the bus, for an earlier tick
+      // 1..100 ticks old, as a late reply would be. Not "any other counter": a frame with a
+      // later tick's counter that waits in the queue behind a flood until that tick comes
+      // is, by the protocol, that tick's reply (no device sends one; the soak found it so).
       proto::DriveState s;
-      s.counter = static_cast<std::uint8_t>(tick_ + pick(1, 255));
+      s.counter = static_cast<std::uint8_t>(tick_ - pick(1, 100));
       (void)proto::encode_drive_state(s, nodes[pick(0, nodes.size() - 1)], f);
       return !acceptable_now(f);
     }
