@@ -5,22 +5,32 @@ endif()
 legd_add_controller_plugin(test_plugin_hold_fault SOURCES plugins/hold_fault.cpp)
 legd_add_controller_plugin(test_plugin_misbehave SOURCES plugins/misbehave.cpp)
 
-# A test of the daemon's tick with the simulated robot (sim_harness.hpp) and both plugins.
-# Label threads: the plugin runs on the daemon's plugin worker, handed each call by the tick.
+# A test of the daemon's tick with the simulated robot (sim_harness.hpp).
+#   legd_daemon_sim_test(<name> <source>... PLUGINS <plugin targets it loads> [THREADS])
+# THREADS: label threads, for the TSan job: the plugin runs on the daemon's plugin worker,
+# handed each call by the tick. The TSan job takes containment (hung, crashed, throwing
+# plugins on the worker) and test_daemon_threads (tick, LCM threads, reloads), which
+# need no impedance_qp: that build then compiles none of the controller.
 function(legd_daemon_sim_test name)
-  legd_add_test(${name} SOURCES ${ARGN}
+  cmake_parse_arguments(ARG "THREADS" "" "PLUGINS" ${ARGN})
+  set(labels daemon)
+  if(ARG_THREADS)
+    list(APPEND labels threads)
+  endif()
+  legd_add_test(${name} SOURCES ${ARG_UNPARSED_ARGUMENTS}
     LIBS legd::daemon_app legd::sim_can legd::sim legd::dynamics_urdf legd::test_support
-    LABELS daemon threads TIMEOUT 600)
+    LABELS ${labels} TIMEOUT 600)
   target_compile_definitions(${name} PRIVATE
     LEGD_TEST_IMPEDANCE_QP="$<TARGET_FILE:impedance_qp>"
     LEGD_TEST_HOLD_FAULT="$<TARGET_FILE:test_plugin_hold_fault>"
     LEGD_TEST_MISBEHAVE="$<TARGET_FILE:test_plugin_misbehave>")
-  add_dependencies(${name} impedance_qp test_plugin_hold_fault test_plugin_misbehave)
+  add_dependencies(${name} ${ARG_PLUGINS})
 endfunction()
 
-legd_daemon_sim_test(test_daemon_sim daemon_sim_test.cpp daemon_faults_test.cpp)
-legd_daemon_sim_test(test_controller_switch controller_switch_test.cpp)
-legd_daemon_sim_test(test_plugin_containment plugin_containment_test.cpp)
+set(legd_all_test_plugins impedance_qp test_plugin_hold_fault test_plugin_misbehave)
+legd_daemon_sim_test(test_daemon_sim daemon_sim_test.cpp daemon_faults_test.cpp PLUGINS ${legd_all_test_plugins})
+legd_daemon_sim_test(test_controller_switch controller_switch_test.cpp PLUGINS ${legd_all_test_plugins})
+legd_daemon_sim_test(test_plugin_containment plugin_containment_test.cpp PLUGINS test_plugin_misbehave THREADS)
 
 # Who may command: the daemon's LCM socket takes datagrams from this host only.
 legd_add_test(test_lcm_sources SOURCES lcm_source_test.cpp LIBS legd::daemon_app NETNS TIMEOUT 60 LABELS daemon)
