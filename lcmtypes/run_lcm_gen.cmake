@@ -8,10 +8,15 @@
 #   - a string's int32 length is only checked against the bytes left: 0 or a negative
 #     length reaches std::string::assign(p, length - 1) (std::length_error; INT_MIN - 1
 #     is a signed overflow, found by the fuzzer under UBSan);
+#   - a string may hold a NUL byte, which encode() cannot write (it writes strlen + 1
+#     bytes but getEncodedSize() counts size() + 1): the daemon's refusal of a param_set_t
+#     named "a\0b" echoed the name, and the ack it published ended in bytes encode() had
+#     not written (found by fuzz_lcm_intake);
 #   - an array's count goes straight into std::vector::resize (a count of 2^29 asks for
 #     4 GiB, a negative one throws), and __*_decode_array computes count * element size
 #     in an int, which wraps for counts above 2^28 and then reads past the buffer.
-# Each string decode gets `length < 1 ||` in front of its bounds check, and each resize a
+# Each string decode gets `length < 1 ||` in front of its bounds check and a check that
+# no NUL is inside, and each resize a
 # check that the count is >= 0, no more than the bytes left (every element takes at least
 # one) and below 2^28; a message failing them decodes as -1 like any other bad message.
 # If lcm-gen's output does not have the expected shape (another lcm version), the build
@@ -37,7 +42,8 @@ list(LENGTH resizes num_arrays)
 
 set(length "[A-Za-z0-9_]+")
 string(REGEX REPLACE "if\\((${length}) > maxlen - pos\\) return -1;"
-       "if(\\1 < 1 || \\1 > maxlen - pos) return -1;  /* legd: length >= 1 */" text "${text}")
+       "if(\\1 < 1 || \\1 > maxlen - pos) return -1;  /* legd: length >= 1 */\n    if(std::char_traits<char>::find(((const char*)buf) + offset + pos, \\1 - 1, 0) != nullptr) return -1;  /* legd: no NUL inside */"
+       text "${text}")
 set(count "this->[A-Za-z0-9_]+")
 set(vector "this->[A-Za-z0-9_]+(\\[[A-Za-z0-9_]+\\])*")
 string(REGEX REPLACE "\n([ ]*)(${vector})\\.resize\\((${count})\\);"
@@ -45,6 +51,12 @@ string(REGEX REPLACE "\n([ ]*)(${vector})\\.resize\\((${count})\\);"
        text "${text}")
 
 string(REGEX MATCHALL "legd: length >= 1" strings_checked "${text}")
+string(REGEX MATCHALL "legd: no NUL inside" nuls_checked "${text}")
+list(LENGTH nuls_checked num_nuls_checked)
+if(NOT num_nuls_checked EQUAL num_strings)
+  message(FATAL_ERROR "run_lcm_gen.cmake: ${HEADER}: ${num_nuls_checked} of ${num_strings} string decodes "
+                      "check for a NUL inside: adapt the patterns to this lcm-gen's output")
+endif()
 string(REGEX MATCHALL "legd: count" arrays_checked "${text}")
 list(LENGTH strings_checked num_strings_checked)
 list(LENGTH arrays_checked num_arrays_checked)

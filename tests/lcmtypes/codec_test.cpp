@@ -108,6 +108,21 @@ TEST(Codec, DecodeRefusesBadStringLengthsWithoutThrowing) {
   }
 }
 
+// A string with a NUL inside is no message encode() writes (it writes strlen + 1 bytes):
+// refused, so that nothing decoded can be echoed into a reply that encodes short (found by
+// fuzz_lcm_intake: the refusal of such a param_set_t published an ack with unwritten bytes).
+TEST(Codec, DecodeRefusesANulInsideAString) {
+  const auto good = encode(legd::testing::sample_param_set());
+  constexpr std::size_t kNameBytes = 28;  // after the name's int32 length
+  ASSERT_GT(legd::testing::sample_param_set().name.size(), 2u);
+  auto bad = good;
+  bad[kNameBytes + 1] = 0;
+  legd_msgs::param_set_t received{};
+  EXPECT_EQ(received.decode(bad.data(), 0, static_cast<int>(bad.size())), -1);
+  EXPECT_FALSE(legd::msgs::try_decode(bad.data(), bad.size(), received));
+  EXPECT_GT(received.decode(good.data(), 0, static_cast<int>(good.size())), 0);
+}
+
 // An array count that is negative, larger than the bytes left, or so large that
 // count * element size wraps an int (2^29 doubles = 2^32 bytes) is refused before any
 // std::vector is sized by it.
