@@ -46,13 +46,19 @@ std::int32_t activate(void* self, const legd_robot_state* s) {
   return LEGD_STATUS_OK;
 }
 
-std::atomic<int>* volatile g_null = nullptr;
+int* volatile g_null = nullptr;
+
+// A real memory fault, which the daemon's containment must catch: not one a sanitizer
+// stops first (UBSan's null check aborts the whole process; ASan reports the address).
+__attribute__((no_sanitize("address"))) __attribute__((no_sanitize("undefined"))) void segfault() {
+  *static_cast<volatile int*>(g_null) = 1;
+}
 
 std::int32_t update(void* self, const legd_robot_state*, legd_controller_output* out) {
   auto& p = *static_cast<Instance*>(self);
   switch (p.mode) {
     case 1: throw std::runtime_error("misbehave: mode 1 throws from update");
-    case 2: g_null->store(1); break;  // SIGSEGV
+    case 2: segfault(); break;  // SIGSEGV
     case 3:
       for (;;) asm volatile("" ::: "memory");  // spins, never returns
     case 4: {
