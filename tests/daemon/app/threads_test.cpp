@@ -98,6 +98,8 @@ TEST(DaemonThreads, TickLcmThreadsAndReloadsRunTogether) {
   // Stand up on LCM requests (repeated: LCM is UDP, and STAND_UP waits for DAMPING).
   auto next = Clock::now();
   const bool standing = pump(120.0, [&] {
+    // Done first: a request sent once CONTROL is seen would be a DAMPING.
+    if (mode_seen == legd_msgs::mode_command_t::MODE_CONTROL) return true;
     if (Clock::now() >= next && mode_seen != legd_msgs::mode_command_t::MODE_STAND_UP) {
       send_mode(mode_seen == legd_msgs::mode_command_t::MODE_DAMPING ? legd_msgs::mode_command_t::MODE_STAND_UP
                                                                      : legd_msgs::mode_command_t::MODE_DAMPING);
