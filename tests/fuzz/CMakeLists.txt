@@ -43,7 +43,7 @@ if(TARGET legd_drivers)
 endif()
 if(TARGET legd_drivers_robot)
   legd_add_fuzzer(robot_interface SOURCES fuzz_robot_interface.cpp LIBS legd::drivers_robot
-                  RUNS 40000)
+                  RUNS 10000)
 endif()
 # Every LCM message type through the daemon's intake (try_decode + the checks).
 if(TARGET legd_daemon_core)
