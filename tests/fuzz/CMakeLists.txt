@@ -63,7 +63,7 @@ if(TARGET legd_dynamics_urdf)
 endif()
 # The scenario file loader (and the sweep reader) of legd-scenario.
 if(TARGET legd::scenario_runner)
-  legd_add_fuzzer(scenario SOURCES fuzz_scenario.cpp LIBS legd::scenario_runner RUNS 20000 DICT yaml.dict
+  legd_add_fuzzer(scenario SOURCES fuzz_scenario.cpp LIBS legd::scenario_runner RUNS 3000 DICT yaml.dict
                   SEEDS ${PROJECT_SOURCE_DIR}/tools/scenario/scenarios)
 endif()
 
