@@ -8,9 +8,11 @@ legd_add_controller_plugin(test_plugin_misbehave SOURCES plugins/misbehave.cpp)
 # A test of the daemon's tick with the simulated robot (sim_harness.hpp).
 #   legd_daemon_sim_test(<name> <source>... PLUGINS <plugin targets it loads> [THREADS])
 # THREADS: label threads, for the TSan job: the plugin runs on the daemon's plugin worker,
-# handed each call by the tick. The TSan job takes containment (hung, crashed, throwing
-# plugins on the worker) and test_daemon_threads (tick, LCM threads, reloads), which
-# need no impedance_qp: that build then compiles none of the controller.
+# handed each call by the tick. The TSan job takes test_daemon_threads (tick, worker, LCM
+# threads, reloads), which needs no impedance_qp, so that build compiles none of the
+# controller. Not test_plugin_containment: its plugin that segfaults on the worker
+# (caught by the daemon's handler, the worker parked) hung under TSan's own signal
+# handling (no report, 10 min asleep); it runs under ASan+UBSan.
 function(legd_daemon_sim_test name)
   cmake_parse_arguments(ARG "THREADS" "" "PLUGINS" ${ARGN})
   set(labels daemon)
@@ -30,7 +32,7 @@ endfunction()
 set(legd_all_test_plugins impedance_qp test_plugin_hold_fault test_plugin_misbehave)
 legd_daemon_sim_test(test_daemon_sim daemon_sim_test.cpp daemon_faults_test.cpp PLUGINS ${legd_all_test_plugins})
 legd_daemon_sim_test(test_controller_switch controller_switch_test.cpp PLUGINS ${legd_all_test_plugins})
-legd_daemon_sim_test(test_plugin_containment plugin_containment_test.cpp PLUGINS test_plugin_misbehave THREADS)
+legd_daemon_sim_test(test_plugin_containment plugin_containment_test.cpp PLUGINS test_plugin_misbehave)
 
 # Who may command: the daemon's LCM socket takes datagrams from this host only.
 legd_add_test(test_lcm_sources SOURCES lcm_source_test.cpp LIBS legd::daemon_app NETNS TIMEOUT 60 LABELS daemon)
