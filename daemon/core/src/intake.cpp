@@ -32,18 +32,20 @@ IntakeResult refuse(IntakeResult r, IntakeRefusal why, std::string reason) {
 // Age check shared by every request. Returns kNone or the refusal, with the reason.
 IntakeRefusal check_age(std::int64_t utime, std::int64_t now_us, const IntakeLimits& limits,
                         std::string& reason) {
-  const std::int64_t age = now_us - utime;
-  if (age > limits.max_age_us) {
-    reason = strf("stale: utime %lld is %lld us old (limit %lld us)", static_cast<long long>(utime),
-                  static_cast<long long>(age), static_cast<long long>(limits.max_age_us));
+  // utime is the sender's: now_us - utime overflows for one near INT64_MIN (found by
+  // fuzz_lcm_intake under UBSan). Compared against bounds of the daemon's own clock, and
+  // the age for the message in floating point.
+  const double age = static_cast<double>(now_us) - static_cast<double>(utime);
+  if (utime < now_us - limits.max_age_us) {
+    reason = strf("stale: utime %lld is %.0f us old (limit %lld us)", static_cast<long long>(utime), age,
+                  static_cast<long long>(limits.max_age_us));
     return IntakeRefusal::kStale;
   }
-  if (-age > limits.max_future_us) {
+  if (utime > now_us + limits.max_future_us) {
     reason = strf(
-        "from the future: utime %lld is %lld us ahead of the daemon's clock "
+        "from the future: utime %lld is %.0f us ahead of the daemon's clock "
         "(limit %lld us)",
-        static_cast<long long>(utime), static_cast<long long>(-age),
-        static_cast<long long>(limits.max_future_us));
+        static_cast<long long>(utime), -age, static_cast<long long>(limits.max_future_us));
     return IntakeRefusal::kFromFuture;
   }
   return IntakeRefusal::kNone;

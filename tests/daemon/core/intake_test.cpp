@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <vector>
 
@@ -86,6 +87,11 @@ TEST(Intake, StaleAndFutureRequestsAreRefused) {
   legd_msgs::param_get_t g{};
   g.utime = kNow - 10'000'000;
   EXPECT_EQ(check_param_get(g, kNow, kLimits, table()).refusal, IntakeRefusal::kStale);
+  // The extremes of a sender's int64 (now - utime overflowed for INT64_MIN; fuzz_lcm_intake).
+  c.utime = std::numeric_limits<std::int64_t>::min();
+  EXPECT_EQ(check_mode_command(c, kNow, kLimits).refusal, IntakeRefusal::kStale);
+  c.utime = std::numeric_limits<std::int64_t>::max();
+  EXPECT_EQ(check_mode_command(c, kNow, kLimits).refusal, IntakeRefusal::kFromFuture);
 }
 
 TEST(Intake, UnknownModesAreRefused) {
