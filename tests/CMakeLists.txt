@@ -11,3 +11,6 @@ add_subdirectory(cli)
 
 # The installed package: the .deb, its unit, its daemon, the plugin SDK (tests/install).
 add_subdirectory(install)
+# Across components: the fuzz targets (tests/fuzz) and the soak (tests/soak).
+add_subdirectory(fuzz)
+add_subdirectory(soak)

@@ -24,6 +24,8 @@ packages=(
   dpkg-dev file help2man man-db systemd
   # legd-lcm-spy: Java classes of legd's types (javac), lcm-spy's own jar and its charts
   default-jdk-headless liblcm-java libjchart2d-java
+  # the extra configurations of `legd.sh test --all`: ASan+UBSan with libFuzzer, TSan
+  clang-14 libclang-rt-14-dev
 )
 
 missing=()
