@@ -18,9 +18,9 @@ mkdir -p "$out"
 out=$(cd "$out" && pwd)
 scenario="$build/tools/scenario/legd-scenario"
 status=0
-"$scenario" "$src/tools/scenario/scenarios/fig4_push.yaml" --out "$out" \
+"$scenario" "$src/tools/scenario/scenarios/fig4_push.yaml" --output-dir "$out" \
   --plugin "$build/controllers/impedance_qp/libimpedance_qp.so" | grep -E '^(FIGURE|PASS|FAIL)' || status=1
-"$scenario" "$src/tools/scenario/scenarios/fig4_hqp_push.yaml" --out "$out" \
+"$scenario" "$src/tools/scenario/scenarios/fig4_hqp_push.yaml" --output-dir "$out" \
   --plugin "$build/controllers/hqp/libhqp.so" | grep -E '^(FIGURE|PASS|FAIL)' || status=1
 if ! command -v gnuplot >/dev/null; then
   echo "fig4.sh: gnuplot is not installed (tools/install-deps.sh installs it): no PNG" >&2

@@ -32,7 +32,7 @@ if(TARGET legd-scenario)
     list(GET parts 1 plugin)
     add_test(NAME scenario.${name}
              COMMAND legd-scenario ${PROJECT_SOURCE_DIR}/tools/scenario/scenarios/${name}.yaml
-                     --short --plugin $<TARGET_FILE:${plugin}> --out ${CMAKE_CURRENT_BINARY_DIR}
+                     --short --plugin $<TARGET_FILE:${plugin}> --output-dir ${CMAKE_CURRENT_BINARY_DIR}
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
     set_tests_properties(scenario.${name} PROPERTIES TIMEOUT 300 LABELS scenario
                          ENVIRONMENT "LEGD_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
