@@ -217,6 +217,7 @@ TEST(LogFormat, MalformedLinesAreRefusedWithLineNumberAndReason) {
       {"(1436509052.249713) can0 123#11 R extra", "text after the frame"},
       {"(1436509052.249713) can0 123#11..22", "data is not hexadecimal"},
       {"(1436509052.249713) averyveryverylongname 123#11", "longer than 15"},
+      {"(1436509052.249713) c)\r1 7FF#", "interface name with a tab or line break"},
       {"(1436509052.249713) can0 20000004##100", "error frame cannot be CAN FD"},
   };
   for (const Case& c : cases) {

@@ -265,6 +265,9 @@ LogRecord parse_record(std::string_view line, std::size_t line_number) {
   const std::string_view interface = next_field(rest);
   if (interface.empty()) throw fail("no interface name");
   if (interface.size() > 15) throw fail("interface name longer than 15 characters");
+  // A carriage return or tab inside the field (the fields are split at spaces) is not a
+  // name the kernel would give an interface, and the writer could not write it back.
+  if (has_space(interface)) throw fail("interface name with a tab or line break in it");
   record.interface = std::string(interface);
   const std::string_view frame_text = next_field(rest);
   if (frame_text.empty()) throw fail("no frame after the interface name");
