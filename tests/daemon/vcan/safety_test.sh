@@ -139,7 +139,7 @@ grep -aq 'daemon/lcm: [0-9]* similar messages suppressed' "$work/legd1.err" || f
 echo "FIGURE safety.stall.refusal_lines_logged $(grep -ac 'mode command .* refused: malformed' "$work/legd1.err") count"
 kill -INT "$logger"; wait "$logger" 2>/dev/null
 kill -INT "$sim"; wait "$sim"
-"$build/tools/lcm/legd-plot" --no-png -o "$work/run1" "$work/run1.lcmlog" >/dev/null || fail "legd-plot"
+"$build/tools/lcm/legd-plot" --no-png --output-dir "$work" "$work/run1.lcmlog" >/dev/null || fail "legd-plot"
 # From the first DAMPING after the last CONTROL: every command damping (mode 2), none missing.
 last_control=$(awk -F, 'NR > 1 && $4 == 3 { t = $3 } END { print t }' "$work/run1.state.csv")
 bad=$(awk -F, -v t="$last_control" 'NR > 1 && $3 > t + 1 { for (j = 4; j <= 15; ++j) if ($j != 2) n++ } END { print n + 0 }' \
