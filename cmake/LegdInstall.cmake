@@ -49,6 +49,7 @@ endforeach()
 if(TARGET legd_controller_api)
   install(FILES controllers/api/include/legd/controller/plugin_api.h
                 controllers/api/include/legd/controller/plugin.hpp
+                controllers/api/include/legd/controller/envelope.hpp
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/legd/controller)
   file(STRINGS controllers/api/include/legd/controller/plugin_api.h abi_line
        REGEX "^#define LEGD_CONTROLLER_ABI_VERSION ")

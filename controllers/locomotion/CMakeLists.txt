@@ -2,4 +2,4 @@
 # Eigen only; docs/controller.md ("Static walk").
 legd_add_library(locomotion STATIC
   SOURCES src/geometry.cpp src/trajectory.cpp src/preview.cpp src/static_walk.cpp
-  DEPS Eigen3::Eigen)
+  DEPS Eigen3::Eigen legd::controller_api)  # envelope.hpp: the envelope rule, header only

@@ -49,7 +49,7 @@ for f in ./usr/bin/legd ./usr/bin/legd-sim ./usr/bin/legd-scenario ./usr/bin/leg
          ./etc/legd/legd.yaml ./etc/legd/impedance_qp.yaml ./usr/lib/systemd/system/legd.service \
          ./usr/lib/sysusers.d/legd.conf ./usr/share/legd/config/legd.yaml \
          ./usr/share/legd/config/robot/anymal_b.urdf ./usr/share/legd/scenarios/stand.yaml \
-         ./usr/include/legd/controller/plugin_api.h ./usr/include/legd/controller/plugin.hpp \
+         ./usr/include/legd/controller/plugin_api.h ./usr/include/legd/controller/plugin.hpp ./usr/include/legd/controller/envelope.hpp \
          "./usr/$arch_cmake/legdConfig.cmake" "./usr/$arch_cmake/LegdPluginHelpers.cmake" \
          "./usr/$arch_cmake/plugin.map" ./usr/share/doc/legd/examples/stand_hold/stand_hold.cpp \
          ./usr/share/doc/legd/examples/systemd-networkd/80-legd-can0.network \

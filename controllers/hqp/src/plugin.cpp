@@ -68,14 +68,8 @@ class Hqp {
     params_[kTorsoHeight] = make_param_desc("torso.height", "m", "base above the mean foot height", 0.2, 0.7,
                                             cfg.gait.torso_height);
     // The walk's declared envelope, which the daemon and legd-ctl enforce (and report).
-    const legd::locomotion::WalkSettings& w = cfg.gait;
-    const double env[4] = {w.vx_forward, w.vx_backward, w.vy, w.yaw_rate};
-    static constexpr const char* env_names[4] = {"envelope.vx_forward", "envelope.vx_backward", "envelope.vy",
-                                                 "envelope.yaw_rate"};
-    static constexpr const char* env_units[4] = {"m/s", "m/s", "m/s", "rad/s"};
-    for (int i = 0; i < 4; ++i)
-      params_[kEnvelope0 + i] = make_param_desc(env_names[i], env_units[i], "declared command envelope (read-only)",
-                                                env[i], env[i], env[i], LEGD_PARAM_READ_ONLY);
+    const auto envelope = legd::controller::envelope_param_descs(gait_.envelope());
+    for (std::size_t i = 0; i < envelope.size(); ++i) params_[kEnvelope0 + i] = envelope[i];
   }
 
   Status activate(const legd_robot_state& st) noexcept {

@@ -82,15 +82,8 @@ class ImpedanceQp {
     params_[kTorsoHeight] = make_param_desc("torso.height", "m", "base above the mean foot height", 0.2, 0.7,
                                             cfg.gait.torso_height);
     // The gait's envelope: commands beyond it are scaled into it (the host reports the clamp).
-    const loco::WalkSettings& w = cfg.gait;
-    params_[kEnvelope0 + 0] = make_param_desc("envelope.vx_forward", "m/s", "largest forward speed", w.vx_forward,
-                                              w.vx_forward, w.vx_forward, LEGD_PARAM_READ_ONLY);
-    params_[kEnvelope0 + 1] = make_param_desc("envelope.vx_backward", "m/s", "largest backward speed (magnitude)",
-                                              w.vx_backward, w.vx_backward, w.vx_backward, LEGD_PARAM_READ_ONLY);
-    params_[kEnvelope0 + 2] = make_param_desc("envelope.vy", "m/s", "largest lateral speed", w.vy, w.vy, w.vy,
-                                              LEGD_PARAM_READ_ONLY);
-    params_[kEnvelope0 + 3] = make_param_desc("envelope.yaw_rate", "rad/s", "largest yaw rate", w.yaw_rate,
-                                              w.yaw_rate, w.yaw_rate, LEGD_PARAM_READ_ONLY);
+    const auto envelope = legd::controller::envelope_param_descs(gait_->envelope());
+    for (std::size_t i = 0; i < envelope.size(); ++i) params_[kEnvelope0 + i] = envelope[i];
   }
 
   Status activate(const legd_robot_state& st) noexcept {

@@ -48,15 +48,11 @@ GaitCommand StaticWalk::clamp(const GaitCommand& in) noexcept {
   GaitCommand c = in;
   if (!std::isfinite(c.v_x) || !std::isfinite(c.v_y) || !std::isfinite(c.yaw_rate)) c.v_x = c.v_y = c.yaw_rate = 0.0;
   if (!std::isfinite(c.height_offset)) c.height_offset = 0.0;
-  const double vx_max = c.v_x >= 0.0 ? s_.vx_forward : s_.vx_backward;
-  const double n = std::sqrt(std::pow(c.v_x / vx_max, 2) + std::pow(c.v_y / s_.vy, 2) +
-                             std::pow(c.yaw_rate / s_.yaw_rate, 2));
+  // The daemon's and legd-ctl's rule (legd/controller/envelope.hpp), so all three agree.
+  const double n = controller::clamp_to_envelope(envelope(), c.v_x, c.v_y, c.yaw_rate);
   const double scale = n > 1.0 ? 1.0 / n : 1.0;
   if (scale < 1.0 && scale_ >= 1.0) ++counters_.clamped_commands;
   scale_ = scale;
-  c.v_x *= scale;
-  c.v_y *= scale;
-  c.yaw_rate *= scale;
   return c;
 }
 

@@ -24,6 +24,7 @@
 //
 // This header is for plugins; hosts use loader.hpp.
 
+#include <array>
 #include <cmath>
 #include <concepts>
 #include <cstddef>
@@ -34,6 +35,7 @@
 #include <span>
 #include <string_view>
 
+#include "legd/controller/envelope.hpp"
 #include "legd/controller/plugin_api.h"
 
 namespace legd::controller {
@@ -66,6 +68,19 @@ constexpr legd_param_desc make_param_desc(std::string_view name, std::string_vie
   d.default_value = default_value;
   d.flags = flags;
   return d;
+}
+
+/// The four read-only parameters that declare a command envelope (envelope.hpp), in the
+/// order vx_forward, vx_backward, vy, yaw_rate. Real-time safe.
+constexpr std::array<legd_param_desc, 4> envelope_param_descs(const Envelope& e) noexcept {
+  return {make_param_desc("envelope.vx_forward", "m/s", "largest forward speed (read-only)", e.vx_forward,
+                          e.vx_forward, e.vx_forward, LEGD_PARAM_READ_ONLY),
+          make_param_desc("envelope.vx_backward", "m/s", "largest backward speed, a magnitude (read-only)",
+                          e.vx_backward, e.vx_backward, e.vx_backward, LEGD_PARAM_READ_ONLY),
+          make_param_desc("envelope.vy", "m/s", "largest lateral speed (read-only)", e.vy, e.vy, e.vy,
+                          LEGD_PARAM_READ_ONLY),
+          make_param_desc("envelope.yaw_rate", "rad/s", "largest yaw rate (read-only)", e.yaw_rate, e.yaw_rate,
+                          e.yaw_rate, LEGD_PARAM_READ_ONLY)};
 }
 
 /// Whether `value` satisfies descriptor `d`: LEGD_STATUS_OK, READ_ONLY or OUT_OF_RANGE.

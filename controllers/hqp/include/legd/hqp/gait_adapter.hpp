@@ -29,6 +29,8 @@ class GaitAdapter {
                                       const impedance_qp::WholeBodyController& terms,
                                       const legd_contact_state* contact = nullptr) noexcept;
 
+  /// The walk's declared envelope.
+  controller::Envelope envelope() const noexcept { return gait_.envelope(); }
   /// The planner's output of the last update (phase, swing leg, margin).
   const locomotion::GaitTargets& gait_targets() const noexcept { return gait_.targets(); }
   const impedance_qp::Targets& targets() const noexcept { return targets_; }

@@ -47,6 +47,7 @@
 #include <array>
 #include <cstdint>
 
+#include "legd/controller/envelope.hpp"
 #include "legd/locomotion/preview.hpp"
 #include "legd/locomotion/trajectory.hpp"
 #include "legd/locomotion/types.hpp"
@@ -185,6 +186,8 @@ class StaticWalk {
   /// The command after the envelope clamp, and the factor applied (1: inside).
   const GaitCommand& command() const noexcept { return cmd_; }
   double envelope_scale() const noexcept { return scale_; }
+  /// The declared envelope (the settings' vx_forward, vx_backward, vy, yaw_rate).
+  controller::Envelope envelope() const noexcept { return {s_.vx_forward, s_.vx_backward, s_.vy, s_.yaw_rate}; }
   /// Cycle period [s] for a command (heading frame).
   double period_for(const GaitCommand& cmd) const noexcept;
   /// [m] Deviation of the stance from the nominal one at the last walk start (0: resume).
