@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "legd/locomotion/geometry.hpp"
+#include "legd/testing/alloc_counter.hpp"
 #include "legd/locomotion/static_walk.hpp"
 
 namespace legd::locomotion {
@@ -118,7 +119,7 @@ TEST(StaticWalk, ThePlanIsFeasibleAndFollowsTheCommandOverTheEnvelope) {
           const double n = std::sqrt(double(a * a + b * b + c * c));
           const double vx = scale * a / n * (a >= 0 ? ws.vx_forward : ws.vx_backward);
           const double vy = scale * b / n * ws.vy, w = scale * c / n * ws.yaw_rate;
-          SCOPED_TRACE(testing::Message() << "command " << vx << " " << vy << " " << w);
+          SCOPED_TRACE(::testing::Message() << "command " << vx << " " << vy << " " << w);
           Robot r(ws);
           const double seconds = 16.0;
           const WalkStats s = walk_for(r, walk_cmd(vx, vy, w), seconds);
@@ -267,7 +268,7 @@ TEST(StaticWalk, AStanceFootThatLosesContactIsReplacedAndNoLegLiftsMeanwhile) {
 // moved by the capture-point error, in its direction, within max_correction.
 TEST(StaticWalk, ACapturePointErrorMovesTheSwingFootholdWithinItsLimit) {
   for (double push : {0.3, 2.0}) {  // [m/s] of measured COM velocity beyond the plan
-    SCOPED_TRACE(testing::Message() << "push " << push);
+    SCOPED_TRACE(::testing::Message() << "push " << push);
     Robot r;
     const GaitCommand c = walk_cmd(0.0, 0.0, 0.0001);  // walking in place
     const int leg = until_lift(r, c);
@@ -287,7 +288,7 @@ TEST(StaticWalk, ACapturePointErrorMovesTheSwingFootholdWithinItsLimit) {
 TEST(StaticWalk, StopAndGoAtAnyTimeOfTheCycleIsContinuous) {
   const WalkSettings ws;
   for (double stop_at = 3.0; stop_at < 3.0 + ws.period; stop_at += ws.period / 7.0) {
-    SCOPED_TRACE(testing::Message() << "stop at " << stop_at);
+    SCOPED_TRACE(::testing::Message() << "stop at " << stop_at);
     Robot r(ws);
     const GaitCommand go = walk_cmd(ws.vx_forward, 0.0, 0.0), stop{};
     WalkStats a = walk_for(r, go, stop_at);
@@ -308,7 +309,7 @@ TEST(StaticWalk, StopAndGoAtAnyTimeOfTheCycleIsContinuous) {
 TEST(StaticWalk, AWalkFromAStanceFarFromNominalStepsInPlaceOnceThenStopAndGoWalksAtOnce) {
   const WalkSettings ws;
   for (double stop_after : {0.5, 1.5, 2.5}) {  // [s] into the walk after the square-up
-    SCOPED_TRACE(testing::Message() << "stop " << stop_after << " s after the square-up");
+    SCOPED_TRACE(::testing::Message() << "stop " << stop_after << " s after the square-up");
     Robot r(ws);
     std::array<Vec3, kFeet> feet = nominal_feet(ws);
     feet[0] += Vec3(0.08, 0.03, 0.0);  // LF far off
@@ -330,6 +331,40 @@ TEST(StaticWalk, AWalkFromAStanceFarFromNominalStepsInPlaceOnceThenStopAndGoWalk
     EXPECT_GT(centroid(r.walk.footholds()).x() - before.x(), 0.2) << "advanced after the resume";
     EXPECT_EQ(r.walk.counters().square_ups, 1u);
   }
+}
+
+// update() is on the real-time path: every closed-loop branch (holds, early and late
+// touch-downs, a lost stance foot, stop and go, the envelope clamp) allocates nothing.
+TEST(StaticWalk, UpdateAllocatesNothingOnAnyBranch) {
+  WalkSettings ws;
+  ws.contact_loss_ticks = 10;
+  Robot r(ws);
+  std::size_t allocations = 0;
+  const auto count = [&](auto&& body) {
+    legd::testing::AllocationCounter counter;
+    body();
+    allocations += counter.allocations();
+  };
+  const GaitCommand go = walk_cmd(0.1, 0.05, 0.1), far = walk_cmd(1.0, 1.0, 1.0), stop{};
+  const Vec3 stuck = centroid(r.walk.footholds());
+  count([&] {
+    for (int i = 0; i < 800; ++i)  // held: the measured COM does not follow
+      r.step(go, [&](GaitMeasurement& m) { m.com = Vec3(stuck.x(), stuck.y(), m.com.z()); });
+    for (int i = 0; i < 4000; ++i) {  // walking, the clamp, holes and early ground, a lost foot
+      r.step(i % 1000 < 500 ? go : far, [&](GaitMeasurement& m) {
+        const int k = i % 1600;
+        if (k > 400 && k < 600) m.contact.fill(false);           // no ground anywhere: reach, lose
+        if (k > 900 && k < 950) m.com_vel.y() += 1.0;            // a push: re-target, land early
+        if (k > 1200 && k < 1300) for (auto& f : m.feet) f.z() = std::max(f.z(), 0.02);  // early ground
+      });
+    }
+    for (int i = 0; i < 800; ++i) r.step(stop);
+    for (int i = 0; i < 800; ++i) r.step(go);
+  });
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_GT(r.walk.counters().swings, 4u);
+  EXPECT_GT(r.walk.counters().holds, 0u);
+  EXPECT_GT(r.walk.counters().clamped_commands, 0u);
 }
 
 TEST(StaticWalk, InconsistentSettingsAreRefused) {
