@@ -53,7 +53,7 @@ gait:
   capture_margin: 0.0         # [m] the same for the measured capture point c + c'/omega
   plan_tolerance: 0.02        # [m] where the plan's own margins are smaller, the measured ones may lag them by this
   hold_dwell: 0.3             # [s] while a lift-off is held, the plan expects it this far ahead
-  emergency_margin: 0.5       # [m] capture point this far outside a swing's triangle: the swing lands now
+  emergency_margin: 0.025     # [m] measured capture point's margin in the swing's triangle this far below the plan's: the swing lands now
   plan_follow: 0.08           # [m] the COM plan is kept within this of the measured COM
   com_height: 0.44            # [m] COM above the feet in the preview's cart-table model
   start_time: 0.6             # [s] least four-feet phase when a walk starts from a stand

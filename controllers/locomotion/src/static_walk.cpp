@@ -270,7 +270,7 @@ void StaticWalk::reset(double t, const std::array<Vec3, kFeet>& feet, const Vec3
   touch_t_.fill(t);
   no_contact_.fill(0);
   contact_run_.fill(0);
-  walking_ = hold_ = lifted_ = false;
+  walking_ = hold_ = hold_loaded_ = lifted_ = false;
   slot_index_ = 0;
   stepped_ = 0;
   square_up_ = 0;
@@ -304,7 +304,7 @@ void StaticWalk::start_slot(double t, int leg, double four_feet) noexcept {
   slot_.lift = t + four_feet;
   slot_.touch = slot_.lift + (1.0 - s_.four_feet_fraction) * slot_time(period_);
   lifted_ = false;
-  hold_ = false;
+  hold_ = hold_loaded_ = false;
   zmp_from_ = reference_at(t);
   zmp_from_t_ = t;
 }
@@ -327,7 +327,7 @@ void StaticWalk::lift_off(double t, const GaitMeasurement& m) noexcept {
   leg_[li] = LegState::kSwing;
   contact_run_[li] = 0;
   lifted_ = true;
-  hold_ = false;
+  hold_ = hold_loaded_ = false;
   ++counters_.swings;
   if (square_up_ == 0) stepped_ = std::min(stepped_ + 1, 4);
 }
@@ -345,7 +345,7 @@ void StaticWalk::touch_down(double t, int leg, const GaitMeasurement& m) noexcep
 
 void StaticWalk::enter_stand(double t) noexcept {
   walking_ = false;
-  hold_ = false;
+  hold_ = hold_loaded_ = false;
   lifted_ = false;
   if (square_up_ > 0) stepped_ = 0;  // a stop while squaring up: decided again at the resume
   square_up_ = 0;
@@ -381,7 +381,7 @@ const GaitTargets& StaticWalk::update(double t, const GaitCommand& cmd_in, const
       const std::size_t i = static_cast<std::size_t>(f);
       if (leg_[i] != LegState::kStance) continue;
       // The slot's leg in its unloading ramp is meant to go light: it lifts at its time.
-      const bool unloading = walking_ && !lifted_ && f == slot_.leg && t >= slot_.lift - s_.unload_time;
+      const bool unloading = walking_ && !lifted_ && f == slot_.leg && !hold_loaded_ && t >= slot_.lift - s_.unload_time;
       // Lost: no measured contact for contact_loss_ticks *and* the foot has moved off its
       // foothold by loss_distance (a lightly loaded foot that stays put reads no contact on
       // a force-threshold detector without being lost).
@@ -426,7 +426,7 @@ const GaitTargets& StaticWalk::update(double t, const GaitCommand& cmd_in, const
       // foot catches it); the robot's may lag it by emergency_margin at most.
       const double m_meas = support_margin(m.feet, tri, Vec3(xi_meas.x(), xi_meas.y(), 0.0));
       const double m_plan = support_margin(feet_, tri, Vec3(xi_plan.x(), xi_plan.y(), 0.0));
-      if (m_meas < std::min(0.0, m_plan) - s_.emergency_margin) {
+      if (m_meas < m_plan - s_.emergency_margin) {
         Vec3 p, v, a;
         swing_[l].evaluate(tau, p, v, a);
         const Vec3 to = swing_[l].target();
@@ -495,7 +495,10 @@ const GaitTargets& StaticWalk::update(double t, const GaitCommand& cmd_in, const
   } else if (!lifted_) {
     if (!cmd_.walk) {
       enter_stand(t);  // the slot's leg stays down
-    } else if (t >= slot_.lift) {
+    } else if (t >= slot_.lift || hold_loaded_) {
+      // Held, the criteria are checked on every tick and the leg stays loaded while they
+      // fail; once they pass, its unloading ramp runs (unload_time) to the lift-off, where
+      // they are checked again.
       const StanceMask tri = kAllStance & ~(1u << slot_.leg);
       // The plan's ZMP must be on the triangle (it is not if the stance came out otherwise
       // than predicted: then the plan moves it there while the leg waits).
@@ -515,13 +518,14 @@ const GaitTargets& StaticWalk::update(double t, const GaitCommand& cmd_in, const
              support_margin(m.feet, tri, xi_m) >=
                  std::min(s_.capture_margin, support_margin(feet_, tri, xi_p) - s_.plan_tolerance);
       }
-      if (ok) {
+      if (ok && !hold_loaded_) {
         lift_off(t, m);
       } else {
-        if (!hold_) ++counters_.holds;
+        if (!ok && !hold_) ++counters_.holds;
         hold_ = true;
-        slot_.lift = t;
-        slot_.touch = t + (1.0 - s_.four_feet_fraction) * slot_time(period_);
+        hold_loaded_ = !ok;
+        slot_.lift = t + s_.unload_time;  // failing: kept ahead; passing: the ramp starts
+        slot_.touch = slot_.lift + (1.0 - s_.four_feet_fraction) * slot_time(period_);
       }
     }
   } else if (leg_[static_cast<std::size_t>(slot_.leg)] == LegState::kStance) {
@@ -594,7 +598,7 @@ const GaitTargets& StaticWalk::update(double t, const GaitCommand& cmd_in, const
   for (int f = 0; f < kFeet; ++f) {
     const std::size_t i = static_cast<std::size_t>(f);
     double load = leg_[i] == LegState::kStance ? smooth((t - touch_t_[i]) / std::max(s_.load_time, 1e-3)) : 0.0;
-    if (walking_ && !lifted_ && f == slot_.leg && leg_[i] == LegState::kStance) {
+    if (walking_ && !lifted_ && !hold_loaded_ && f == slot_.leg && leg_[i] == LegState::kStance) {
       const double T = std::min(s_.unload_time, 0.8 * (slot_.lift - slot_.start));
       if (T > 1e-3) load = std::min(load, 1.0 - smooth((t - (slot_.lift - T)) / T));
     }

@@ -64,6 +64,12 @@ TEST(Controller, StandingStillTheForcesCarryTheWeightAndTheTorsoHolds) {
 TEST(Controller, OneTickAllocatesNothing) {
   HqpController c(test::anymal(), HqpSettings{});
   GaitAdapter gait;
+  // The robot here does not move (a state drawn near the stance each tick), so its COM
+  // never follows the plan and the closed-loop walk would hold (the plugin's frozen-robot
+  // test checks that): the lift-off and landing criteria are switched off, the subject
+  // being the four-QP swing.
+  gait.settings().min_margin = gait.settings().capture_margin = -1.0;
+  gait.settings().emergency_margin = 1.0;
   const Vec19 q0 = test::standing_q(c);
   c.set_state(q0, Vec18::Zero());
   gait.reset(0.0, c.terms());

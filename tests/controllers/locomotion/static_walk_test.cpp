@@ -162,18 +162,40 @@ TEST(StaticWalk, ACommandBeyondTheEnvelopeIsScaledIntoItKeepingItsDirection) {
 TEST(StaticWalk, ALegLiftsOnlyWhenTheMeasuredComHasTheMarginInItsTriangle) {
   Robot r;
   const Vec3 stuck = centroid(r.walk.footholds());
-  int swinging = 0;
+  int swinging = 0, held = 0, held_unloaded = 0;
   for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) {
     const GaitTargets& g = r.step(walk_cmd(0.1, 0.0, 0.0), [&](GaitMeasurement& m) {
       m.com = Vec3(stuck.x(), stuck.y(), m.com.z());
       m.com_vel.setZero();
     });
     if (g.swing_leg >= 0) ++swinging;
+    // Held, every foot carries its share: the leg that waits is not left unloaded (that
+    // stood the robot on three feet, two while another was still loading, and let pushes
+    // during a hold tip it over).
+    if (g.phase == GaitPhase::kHold && ++held > 2)
+      held_unloaded += *std::min_element(g.load.begin(), g.load.end()) < 1.0 - 1e-9 ? 1 : 0;
   }
   EXPECT_EQ(swinging, 0);
   EXPECT_GE(r.walk.counters().holds, 1u);
   EXPECT_EQ(r.walk.targets().phase, GaitPhase::kHold);
-  // Released: the robot follows the plan again and the walk goes on.
+  EXPECT_GT(held, 200);
+  EXPECT_EQ(held_unloaded, 0);
+  // Released: the waiting leg unloads over unload_time, then lifts; the walk goes on.
+  std::vector<std::array<double, kFeet>> loads;
+  int lifted = -1;
+  for (int i = 0; i < static_cast<int>(1.0 / kDt) && lifted < 0; ++i) {
+    const GaitTargets& g = r.step(walk_cmd(0.1, 0.0, 0.0));
+    if (g.swing_leg >= 0) lifted = g.swing_leg;
+    else loads.push_back(g.load);
+  }
+  ASSERT_GE(lifted, 0);
+  std::vector<double> load;
+  for (const auto& l : loads) load.push_back(l[static_cast<std::size_t>(lifted)]);
+  const std::size_t ramp = static_cast<std::size_t>(r.ws.unload_time / kDt);
+  ASSERT_GE(load.size(), ramp) << "the lift-off waited for the ramp";
+  EXPECT_GT(load[load.size() - ramp], 0.99) << "loaded until the ramp";
+  EXPECT_LT(load.back(), 0.01) << "unloaded at the lift-off";
+  for (std::size_t k = load.size() - ramp + 1; k < load.size(); ++k) EXPECT_LE(load[k], load[k - 1] + 1e-12);
   const WalkStats s = walk_for(r, walk_cmd(0.1, 0.0, 0.0), 6.0);
   EXPECT_GE(s.swings, 4u);
 }

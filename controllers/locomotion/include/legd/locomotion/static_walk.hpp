@@ -27,8 +27,9 @@
 //   the first `retarget_until` of a swing;
 // - a swing foot that meets the ground (measured contact) after `touchdown_after` of its
 //   swing ends the swing there; one that has not by its end reaches down, `reach_depth`
-//   at `reach_speed`; a swing whose support the robot is leaving (capture point
-//   `emergency_margin` outside the triangle) lands at once;
+//   at `reach_speed`; a swing whose support the robot is leaving (measured capture point
+//   `emergency_margin` nearer the triangle's edge, or further outside it, than the plan's)
+//   lands at once;
 // - a stance foot that loses contact for `contact_loss_ticks` is re-placed (it reaches
 //   down where it is), any swing lands, and no leg lifts until all four are down;
 // - the torso height target follows the measured stance feet.
@@ -72,7 +73,7 @@ struct WalkSettings {
   double min_margin = 0.02;      ///< [m] measured COM to triangle edge before a lift-off
   double capture_margin = 0.0;   ///< [m] measured capture point to triangle edge before a lift-off
   double plan_tolerance = 0.02;  ///< [m] where the plan's own margins are smaller, it may lag them by this
-  double emergency_margin = 0.5;  ///< [m] capture point this far outside a swing's triangle (and the plan's): land
+  double emergency_margin = 0.025;  ///< [m] measured capture point's margin in a swing's triangle this far below the plan's: land
   double hold_dwell = 0.3;       ///< [s] while holding, the plan expects the lift-off this far ahead
   double plan_follow = 0.08;     ///< [m] the COM plan is kept within this of the measured COM
   double com_height = 0.44;      ///< [m] COM above the feet for the preview model (base at torso_height)
@@ -250,6 +251,7 @@ class StaticWalk {
   // schedule
   bool walking_ = false;
   bool hold_ = false;
+  bool hold_loaded_ = false;  ///< holding with the criteria failing: the slot's leg stays loaded
   bool lifted_ = false;  // the current slot's leg has lifted
   int slot_index_ = 0;  // index into order of the current slot
   Slot slot_;
