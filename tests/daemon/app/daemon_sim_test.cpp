@@ -2,6 +2,7 @@
 // whole stack but the clock and LCM, deterministic, in one process.
 //   - stand up from lying, stand, walk, sit down with impedance_qp and the estimator in
 //     the loop (estimation error against the simulator's truth, printed as figures)
+//   - walking sideways, backwards, turning, and through a push mid-swing (issue 11)
 //   - a silent drive: DAMPING within 10 ms, the joint named in the event
 //   - a plugin output with NaN / over the torque limit / a failed update: nothing of it
 //     is sent, DAMPING in the same tick
@@ -256,6 +257,93 @@ TEST(DaemonSim, StopAndGoMidStride) {
       EXPECT_LT(speed_at_resume, 0.03) << "stood still before the resume";
     }
     EXPECT_GT(walked_on, 0.15) << "walks on: 2.8 s at 0.1 m/s from rest after the resume";
+    EXPECT_EQ(d.core().totals().validation_failures, 0u);
+    EXPECT_EQ(d.core().totals().plugin_failures, 0u);
+  }
+}
+
+// Issue 11 through the daemon path (estimator in the loop, commands renewed at 20 Hz):
+// sideways both ways, backwards, turning, and a push early in a swing while walking
+// forward. Each walks 10 s from the stand (its first cycle squares the stance up) and
+// must go the commanded way without a fall, a failed plugin update or a refused output.
+TEST(DaemonSim, WalksSidewaysBackwardsTurningAndThroughAPushMidSwing) {
+  struct Case {
+    const char* name;
+    double vx, vy, w;
+    bool push;
+  };
+  const Case cases[] = {{"left", 0.0, 0.08, 0.0, false},  {"right", 0.0, -0.08, 0.0, false},
+                        {"back", -0.1, 0.0, 0.0, false},  {"turn", 0.0, 0.0, 0.2, false},
+                        {"push", 0.1, 0.0, 0.0, true}};
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    testing::DaemonSim d(cfg(), kImpedanceQp, impedance_config());
+    stand_up(d);
+    for (int k = 0; k < ticks_of(0.5); ++k) d.tick();
+    d.drain();
+    const double stand_z = d.robot().truth().p_WB.z();
+    const Eigen::Vector3d start = d.robot().truth().p_WB;
+    auto yaw_of = [&] {
+      const auto& q = d.robot().truth().quat_WB;
+      return std::atan2(2.0 * (q[0] * q[3] + q[1] * q[2]), 1.0 - 2.0 * (q[2] * q[2] + q[3] * q[3]));
+    };
+    const double yaw0 = yaw_of();
+    double yaw_turned = 0.0, yaw_prev = yaw0, min_z = 1e9, pushed_at = -1.0;
+    int in_contact_prev = 4;
+    bool push_applied = false;
+    for (int k = 0; k < ticks_of(10.0); ++k) {
+      const double t = k * 0.0025;
+      if (k % 20 == 0) {
+        ASSERT_TRUE(d.request(Request::kControl, c.vx, c.vy, c.w, 100 + k));
+      }
+      // The push: 60 N backwards for 0.3 s, 0.1 s after the first lift-off from 5 s on.
+      int in_contact = 0;
+      for (bool f : d.robot().truth().foot_contact) in_contact += f ? 1 : 0;
+      if (c.push && pushed_at < 0.0 && t > 5.0 && in_contact == 3 && in_contact_prev == 4) pushed_at = t + 0.1;
+      if (c.push && !push_applied && pushed_at > 0.0 && t >= pushed_at) {
+        d.robot().set_base_wrench(Eigen::Vector3d(-60.0, 0.0, 0.0), Eigen::Vector3d::Zero(), 0.3);
+        push_applied = true;
+      }
+      in_contact_prev = in_contact;
+      d.tick();
+      const auto ev = d.drain();
+      ASSERT_TRUE(ev.empty()) << "t " << t << " s: " << daemon::describe(ev.front());
+      ASSERT_EQ(d.core().safety().state(), State::kControl) << "t " << t << " s";
+      ASSERT_FALSE(d.robot().truth().base_contact) << "t " << t << " s";
+      min_z = std::min(min_z, d.robot().truth().p_WB.z());
+      const double y = yaw_of();
+      yaw_turned += std::remainder(y - yaw_prev, 2.0 * M_PI);
+      yaw_prev = y;
+    }
+    const Eigen::Vector3d moved = d.robot().truth().p_WB - start;
+    // In the start heading's frame (the turn case turns in place).
+    const Eigen::Vector2d along(std::cos(yaw0) * moved.x() + std::sin(yaw0) * moved.y(),
+                                -std::sin(yaw0) * moved.x() + std::cos(yaw0) * moved.y());
+    std::printf("FIGURE daemon_sim.walk_%s.moved_x %.4f m\n", c.name, along.x());
+    std::printf("FIGURE daemon_sim.walk_%s.moved_y %.4f m\n", c.name, along.y());
+    std::printf("FIGURE daemon_sim.walk_%s.turned %.4f rad\n", c.name, yaw_turned);
+    std::printf("FIGURE daemon_sim.walk_%s.height_below_stand %.4f m\n", c.name, stand_z - min_z);
+    // 10 s less the square-up cycle (~2.8 s) at the command, within 40 %.
+    const double walked = 7.0;
+    if (c.vx != 0.0) {
+      EXPECT_GT(along.x() / c.vx, 0.6 * walked);
+    }
+    if (c.vy != 0.0) {
+      EXPECT_GT(along.y() / c.vy, 0.6 * walked);
+    }
+    if (c.w != 0.0) {
+      EXPECT_GT(yaw_turned / c.w, 0.6 * walked);
+    }
+    if (c.vx == 0.0) {
+      EXPECT_LT(std::abs(along.x()), 0.15);
+    }
+    if (c.vy == 0.0) {
+      EXPECT_LT(std::abs(along.y()), 0.15);
+    }
+    if (c.push) {
+      EXPECT_TRUE(push_applied);
+    }
+    EXPECT_GT(min_z, stand_z - 0.06) << "no fall";
     EXPECT_EQ(d.core().totals().validation_failures, 0u);
     EXPECT_EQ(d.core().totals().plugin_failures, 0u);
   }
