@@ -53,6 +53,7 @@ gait:
   capture_margin: 0.0         # [m] the same for the measured capture point c + c'/omega
   plan_tolerance: 0.02        # [m] where the plan's own margins are smaller, the measured ones may lag them by this
   hold_dwell: 0.3             # [s] while a lift-off is held, the plan expects it this far ahead
+  max_sag: 0.07               # [m] no lift-off while the torso is this far below its height target (an unknown load)
   emergency_margin: 0.025     # [m] measured capture point's margin in the swing's triangle this far below the plan's: the swing lands now
   plan_follow: 0.08           # [m] the COM plan is kept within this of the measured COM
   com_height: 0.44            # [m] COM above the feet in the preview's cart-table model

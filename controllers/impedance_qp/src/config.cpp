@@ -165,7 +165,7 @@ PluginConfig load_config(const std::string& path) {
                        "start_time", "preview", "capture_gain", "max_correction", "retarget_until", "max_lead",
                        "touchdown_after", "reach_depth", "reach_speed", "land_time", "contact_loss_ticks",
                        "foot_offset", "order", "square_up_threshold", "envelope", "zmp_about_reference",
-                       "zmp_smoothing", "lift_zmp_margin", "plan_tolerance", "hold_dwell", "capture_deadband",
+                       "zmp_smoothing", "lift_zmp_margin", "plan_tolerance", "hold_dwell", "max_sag", "capture_deadband",
                        "touchdown_depth", "touchdown_margin", "loss_distance", "touchdown_height", "blocked_gap",
                        "touchdown_speed", "unload_time", "load_time"});
     r.opt(n, "period", "gait", g.period, 0.4, 20.0, "s");
@@ -184,6 +184,7 @@ PluginConfig load_config(const std::string& path) {
     r.opt(n, "lift_zmp_margin", "gait", g.lift_zmp_margin, -0.2, 0.2, "m");
     r.opt(n, "plan_tolerance", "gait", g.plan_tolerance, 0.0, 0.2, "m");
     r.opt(n, "hold_dwell", "gait", g.hold_dwell, 0.0, 2.0, "s");
+    r.opt(n, "max_sag", "gait", g.max_sag, 0.0, 0.5, "m");
     r.opt(n, "capture_deadband", "gait", g.capture_deadband, 0.0, 0.5, "m");
     r.opt(n, "touchdown_depth", "gait", g.touchdown_depth, 0.0, 0.1, "m");
     r.opt(n, "touchdown_margin", "gait", g.touchdown_margin, 0.0, 1.0, "s");

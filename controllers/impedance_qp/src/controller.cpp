@@ -22,6 +22,7 @@ locomotion::GaitMeasurement gait_measurement(const WholeBodyController& c, const
   m.feet_valid = true;
   m.contact_valid = contact_valid;
   m.com = c.p_com();
+  m.base_z = c.p_WB().z();
   const Vec3 w_W = c.R_WB() * c.v().segment<3>(3);
   m.com_vel = c.R_WB() * c.v().head<3>() + w_W.cross(c.p_com() - c.p_WB());
   m.com_valid = true;

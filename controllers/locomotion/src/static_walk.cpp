@@ -454,8 +454,10 @@ const GaitTargets& StaticWalk::update(double t, const GaitCommand& cmd_in, const
       blocked = m.feet[i].z() - p.z() > s_.blocked_gap && m.feet_vel[i].z() > -0.05 && v.z() <= 0.0;
     }
     // ... and once the foot has come to rest (a foot still moving when it joins the stance
-    // set asks the contact constraints for what the torque limits cannot give).
-    const bool still = !m.feet_valid || m.feet_vel[i].norm() < s_.touchdown_speed;
+    // set asks the contact constraints for what the torque limits cannot give), except in
+    // an emergency landing: its foot meets the ground fast, bounces or is dragged, and the
+    // support it is to restore matters more.
+    const bool still = !m.feet_valid || leg_[i] == LegState::kLanding || m.feet_vel[i].norm() < s_.touchdown_speed;
     contact_run_[i] = (m.contact_valid && (m.contact[i] || blocked) && near && still) ? contact_run_[i] + 1 : 0;
     const double planned = f == slot_.leg && lifted_ ? std::max(slot_.touch - slot_.lift, 1e-3) : 1.0;
     const bool may_touch = leg_[i] != LegState::kSwing || tau / planned >= s_.touchdown_after;
@@ -517,6 +519,13 @@ const GaitTargets& StaticWalk::update(double t, const GaitCommand& cmd_in, const
                  std::min(s_.min_margin, support_margin(feet_, tri, c_p) - s_.plan_tolerance) &&
              support_margin(m.feet, tri, xi_m) >=
                  std::min(s_.capture_margin, support_margin(feet_, tri, xi_p) - s_.plan_tolerance);
+        // A torso sagging far below its target carries more than the controller expects (an
+        // unknown load): three legs would carry it less well than four (the torque limits of
+        // bent knees), so the leg waits, e.g. for the model-error compensation.
+        if (z_target_ - m.base_z > s_.max_sag) {
+          if (ok) ++counters_.sag_holds;
+          ok = false;
+        }
       }
       if (ok && !hold_loaded_) {
         lift_off(t, m);

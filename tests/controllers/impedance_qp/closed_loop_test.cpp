@@ -59,6 +59,7 @@ class ClosedLoop : public ::testing::Test {
     GaitMeasurement m;
     for (int f = 0; f < kFeet; ++f) m.feet[static_cast<std::size_t>(f)] = c_.p_foot(f);
     m.com = c_.p_com();
+    m.base_z = c_.p_WB().z();
     const Vec3 w_W = c_.R_WB() * v_.segment<3>(3);
     m.com_vel = c_.R_WB() * v_.head<3>() + w_W.cross(c_.p_com() - c_.p_WB());
     m.com_valid = true;

@@ -49,6 +49,7 @@ TEST(Controller, OneTickAllocatesNothing) {
     GaitMeasurement m;
     for (int f = 0; f < kFeet; ++f) m.feet[static_cast<std::size_t>(f)] = c.p_foot(f);
     m.com = c.p_com();
+    m.base_z = c.p_WB().z();
     m.com_valid = true;
     m.feet_valid = true;
     m.contact_valid = true;

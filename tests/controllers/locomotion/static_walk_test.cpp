@@ -50,6 +50,7 @@ struct Robot {
     const GaitTargets& g = walk.targets();
     m.com_valid = m.feet_valid = m.contact_valid = measure;
     m.com = g.com;
+    m.base_z = g.com.z();  // the base at its height target
     m.com_vel = g.com_vel;
     for (std::size_t f = 0; f < kFeet; ++f) {
       m.feet[f] = g.foot[f];
@@ -200,6 +201,27 @@ TEST(StaticWalk, ALegLiftsOnlyWhenTheMeasuredComHasTheMarginInItsTriangle) {
   EXPECT_GE(s.swings, 4u);
 }
 
+// An unknown load: a torso that sags more than max_sag below its height target keeps every
+// leg down (three legs would carry it less well than four); back within it, the walk goes on.
+TEST(StaticWalk, ATorsoSaggingBeyondMaxSagKeepsEveryLegDown) {
+  Robot r;
+  int swinging = 0;
+  for (int i = 0; i < static_cast<int>(4.0 / kDt); ++i) {
+    const GaitTargets& g = r.step(walk_cmd(0.1, 0.0, 0.0), [&](GaitMeasurement& m) {
+      m.base_z -= r.ws.max_sag + 0.01;
+    });
+    if (g.swing_leg >= 0) ++swinging;
+  }
+  EXPECT_EQ(swinging, 0);
+  EXPECT_GE(r.walk.counters().sag_holds, 1u);
+  EXPECT_EQ(r.walk.targets().phase, GaitPhase::kHold);
+  // A sag within max_sag does not hold.
+  std::uint64_t swings = r.walk.counters().swings;
+  for (int i = 0; i < static_cast<int>(6.0 / kDt); ++i)
+    r.step(walk_cmd(0.1, 0.0, 0.0), [&](GaitMeasurement& m) { m.base_z -= r.ws.max_sag - 0.01; });
+  EXPECT_GE(r.walk.counters().swings, swings + 4);
+}
+
 // Runs until the first swing has lifted; returns its leg.
 int until_lift(Robot& r, const GaitCommand& c) {
   for (int i = 0; i < static_cast<int>(6.0 / kDt); ++i)
@@ -284,6 +306,44 @@ TEST(StaticWalk, AStanceFootThatLosesContactIsReplacedAndNoLegLiftsMeanwhile) {
   // Contact back: the walk goes on.
   const WalkStats s = walk_for(r, c, 6.0);
   EXPECT_GE(s.swings, swings0 + 3);
+}
+
+// A push toward the swing leg's corner: the measured capture point falls behind the plan's
+// by more than emergency_margin, the swing lands at once, and the landing foot joins the
+// stance on contact even while it still moves (a foot landing in a hurry meets the ground
+// fast, and bounces or is dragged). A swing that is not landing waits for its foot to rest.
+TEST(StaticWalk, APushLandsTheSwingAtOnceAndTheLandingFootIsStanceOnContactWhileMoving) {
+  for (const bool push : {true, false}) {
+    SCOPED_TRACE(push ? "pushed" : "not pushed");
+    Robot r;
+    const GaitCommand c = walk_cmd(0.0, 0.0, 0.0001);  // walking in place
+    const int leg = until_lift(r, c);
+    ASSERT_GE(leg, 0);
+    const std::size_t l = static_cast<std::size_t>(leg);
+    const Vec3 corner = nominal_feet(r.ws)[l].normalized();
+    const double swing_time = r.walk.swing(leg).duration();
+    bool landing = false;
+    int down_at = -1;
+    for (int i = 0; i < static_cast<int>(1.5 / kDt) && down_at < 0; ++i) {
+      const GaitTargets& g = r.step(c, [&](GaitMeasurement& m) {
+        if (push) m.com_vel += 0.3 * Vec3(corner.x(), corner.y(), 0.0);
+        if (m.contact[l]) m.feet_vel[l] = Vec3(0.5, 0.0, 0.0);  // on the ground, sliding
+      });
+      landing = landing || g.leg[l] == LegState::kLanding;
+      if (g.leg[l] == LegState::kStance) down_at = i;
+    }
+    if (push) {
+      EXPECT_TRUE(landing);
+      EXPECT_EQ(r.walk.counters().emergency_landings, 1u);
+      ASSERT_GE(down_at, 0) << "the landing foot joined the stance";
+      EXPECT_LT(down_at * kDt, r.ws.land_time + 0.02);
+    } else {
+      EXPECT_FALSE(landing);
+      EXPECT_EQ(r.walk.counters().emergency_landings, 0u);
+      // Only when it has reached down as far as allowed (after the swing's end).
+      EXPECT_GT(down_at * kDt, swing_time) << "a sliding foot in a normal swing is not stance yet";
+    }
+  }
 }
 
 // A push: the measured COM (and its velocity) runs ahead of the plan; the swing foot is

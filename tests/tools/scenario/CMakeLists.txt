@@ -69,7 +69,8 @@ endfunction()
 
 # Passing today.
 # push_walk: 24 pushes while walking (4 start times x 6 pushes), 23 survive (needs 95 %).
-foreach(name IN ITEMS stand push load walk load_walk walk_long walk_grid friction_sweep push_walk)
+# payload_walk: 10 kg (Fig. 6); held on four feet while sagged, compensated, walks on.
+foreach(name IN ITEMS stand push load walk load_walk walk_long walk_grid friction_sweep push_walk payload_walk)
   legd_scenario_short(${name})
 endforeach()
 
@@ -77,10 +78,8 @@ endforeach()
 # cases in docs/results.md, "Envelope: the closed-loop static walk"). Registered DISABLED so
 # that CI stays green; `ctest -L scenario` lists them as "Not Run (Disabled)". Once the walk
 # passes one, move it to the list above (each takes seconds with two workers).
-#   payload_walk:   10 kg while walking (Fig. 6); falls before compensation (sagged 10 cm,
-#                   the RH knee at its 40 Nm limit from the first hind swing's shift)
 #   ice:            mu 0.22 floor, controller mu 0.2 (Fig. 7); slides 143 mm in 10 s, not < 20 mm
 #   slope_up/down:  30 degrees (Fig. 8); the QP is infeasible at 0.14 s (the torso is held level)
-foreach(name IN ITEMS payload_walk ice slope_up slope_down)
+foreach(name IN ITEMS ice slope_up slope_down)
   legd_scenario_short(${name} DISABLED)
 endforeach()

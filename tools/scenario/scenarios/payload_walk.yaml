@@ -6,8 +6,9 @@
 # unknown weight -(true mass - URDF mass) g (the payload alone: -98.1 N; with seed 1's
 # model error: -100.4 N).
 # Pass: no fall, after compensation (17.8 s-end) mean |e_z| < 5 mm and F_hat_z within 10 %
-# of the unknown weight. Today the 10 kg crawl falls before compensation (load_walk.yaml
-# carries 5 kg with the simulator's truth).
+# of the unknown weight. Sagged 102 mm by 10 kg, more than the walk's max_sag (0.07 m), the
+# walk holds on four feet until the compensation lifts the torso (it walks sagged up to
+# about 6 kg: docs/results.md), then walks on.
 name: payload_walk
 duration: 37.8        # 20 s walking after compensation (17.8 to 37.8 s)
 short_duration: 23.4  # 5.6 s (two cycles) after compensation

@@ -75,6 +75,7 @@ struct WalkSettings {
   double plan_tolerance = 0.02;  ///< [m] where the plan's own margins are smaller, it may lag them by this
   double emergency_margin = 0.025;  ///< [m] measured capture point's margin in a swing's triangle this far below the plan's: land
   double hold_dwell = 0.3;       ///< [s] while holding, the plan expects the lift-off this far ahead
+  double max_sag = 0.07;         ///< [m] no lift-off while the measured base is this far below its height target
   double plan_follow = 0.08;     ///< [m] the COM plan is kept within this of the measured COM
   double com_height = 0.44;      ///< [m] COM above the feet for the preview model (base at torso_height)
   double start_time = 0.6;       ///< [s] least four-feet phase when a walk starts from standing
@@ -130,6 +131,7 @@ struct GaitMeasurement {
   std::array<bool, kFeet> contact{};  ///< measured contact
   bool contact_valid = false;
   Vec3 com = Vec3::Zero();      ///< [m] centre of mass, world
+  double base_z = 0.0;          ///< [m] base origin height, world (valid with com_valid)
   Vec3 com_vel = Vec3::Zero();  ///< [m/s]
   bool com_valid = false;
 };
@@ -159,7 +161,7 @@ struct GaitTargets {
 /// Counters of the closed-loop decisions since construction (telemetry, tests).
 struct GaitCounters {
   std::uint64_t swings = 0, holds = 0, early_touchdowns = 0, reaches = 0, emergency_landings = 0,
-                contact_losses = 0, square_ups = 0, clamped_commands = 0;
+                contact_losses = 0, square_ups = 0, clamped_commands = 0, sag_holds = 0;
 };
 
 class StaticWalk {
