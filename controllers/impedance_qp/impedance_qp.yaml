@@ -34,7 +34,7 @@ compensation:
 gait:
   # The closed-loop static walk (controllers/locomotion, docs/controller.md "Static walk").
   # These defaults are the ones the envelope sweep validates (docs/results.md); a change
-  # of timing, strides or envelope should be swept again (tools/scenario/scenarios/envelope_*).
+  # of timing, strides or envelope should be swept again (tools/scenario/scenarios/walk_grid.yaml).
   # ---- timing ----
   period: 2.8                 # [s] longest cycle (four swings): slow walking, [min_period, 20]
   min_period: 1.6             # [s] shortest cycle, [0.4, period]

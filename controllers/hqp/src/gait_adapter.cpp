@@ -25,16 +25,8 @@ void GaitAdapter::reset(double t, const impedance_qp::WholeBodyController& c) no
 const impedance_qp::Targets& GaitAdapter::update(double t, const legd_command& command,
                                                  const impedance_qp::WholeBodyController& c,
                                                  const legd_contact_state* contact) noexcept {
-  locomotion::GaitCommand cmd;
-  cmd.walk = command.mode == LEGD_MODE_WALK;
-  cmd.v_x = command.v_x;
-  cmd.v_y = command.v_y;
-  cmd.yaw_rate = command.yaw_rate;
-  cmd.height_offset = command.height_offset;
-  std::array<bool, locomotion::kFeet> touch{};
-  const bool valid = contact != nullptr && contact->measured_valid != 0;
-  for (int f = 0; f < locomotion::kFeet && valid; ++f) touch[static_cast<std::size_t>(f)] = contact->measured[f] != 0;
-  const locomotion::GaitTargets& g = gait_.update(t, cmd, impedance_qp::gait_measurement(c, touch, valid));
+  const locomotion::GaitTargets& g =
+      gait_.update(t, impedance_qp::gait_command(command), impedance_qp::gait_measurement(c, contact));
   // The HQP's torso task is the base's (its levels are the paper's): the base is placed so
   // that the COM lands on the walk's COM target.
   targets_ = impedance_qp::make_targets(g, c.p_com() - c.p_WB(), false);

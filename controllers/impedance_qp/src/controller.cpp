@@ -10,23 +10,32 @@
 
 namespace legd::impedance_qp {
 
-locomotion::GaitMeasurement gait_measurement(const WholeBodyController& c, const std::array<bool, kFeet>& contact,
-                                             bool contact_valid) noexcept {
+locomotion::GaitMeasurement gait_measurement(const WholeBodyController& c, const legd_contact_state* contact) noexcept {
   locomotion::GaitMeasurement m;
+  m.contact_valid = contact != nullptr && contact->measured_valid != 0;
   for (int f = 0; f < kFeet; ++f) {
     const std::size_t i = static_cast<std::size_t>(f);
     m.feet[i] = c.p_foot(f);
     m.feet_vel[i] = c.v_foot(f);
-    m.contact[i] = contact[i];
+    m.contact[i] = m.contact_valid && contact->measured[f] != 0;
   }
   m.feet_valid = true;
-  m.contact_valid = contact_valid;
   m.com = c.p_com();
   m.base_z = c.p_WB().z();
   const Vec3 w_W = c.R_WB() * c.v().segment<3>(3);
   m.com_vel = c.R_WB() * c.v().head<3>() + w_W.cross(c.p_com() - c.p_WB());
   m.com_valid = true;
   return m;
+}
+
+locomotion::GaitCommand gait_command(const legd_command& command) noexcept {
+  locomotion::GaitCommand cmd;
+  cmd.walk = command.mode == LEGD_MODE_WALK;
+  cmd.v_x = command.v_x;
+  cmd.v_y = command.v_y;
+  cmd.yaw_rate = command.yaw_rate;
+  cmd.height_offset = command.height_offset;
+  return cmd;
 }
 
 Targets make_targets(const locomotion::GaitTargets& g, const Vec3& com_offset, bool com_task) noexcept {

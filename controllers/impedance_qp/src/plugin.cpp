@@ -110,16 +110,7 @@ class ImpedanceQp {
     last_t_ = t;
     iq::WholeBodyController& c = *controller_;
     c.set_state(q_, v_);
-    loco::GaitCommand cmd;
-    cmd.walk = st.command.mode == LEGD_MODE_WALK;
-    cmd.v_x = st.command.v_x;
-    cmd.v_y = st.command.v_y;
-    cmd.yaw_rate = st.command.yaw_rate;
-    cmd.height_offset = st.command.height_offset;
-    std::array<bool, iq::kFeet> contact{};
-    for (int f = 0; f < iq::kFeet; ++f) contact[static_cast<std::size_t>(f)] = st.contact.measured[f] != 0;
-    const loco::GaitMeasurement m = iq::gait_measurement(c, contact, st.contact.measured_valid != 0);
-    const loco::GaitTargets& g = gait_->update(t, cmd, m);
+    const loco::GaitTargets& g = gait_->update(t, iq::gait_command(st.command), iq::gait_measurement(c, &st.contact));
 
     const iq::Targets tg = iq::make_targets(g, c.p_com() - c.p_WB(), c.settings().com_task);
     if (!c.compute_motion_torque(tg)) return LEGD_STATUS_FAILED;

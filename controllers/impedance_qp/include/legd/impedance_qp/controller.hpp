@@ -9,6 +9,7 @@
 //
 // Construction (from a Model) allocates; every per-tick call is real-time safe.
 
+#include "legd/controller/plugin_api.h"
 #include "legd/dynamics/data.hpp"
 #include "legd/dynamics/model.hpp"
 #include "legd/dynamics/whole_body.hpp"
@@ -79,9 +80,11 @@ class WholeBodyController;
 /// What the walk measures of the robot at the controller's current state (set_state): the
 /// feet and their velocities from the kinematics, the COM and the velocity the rigid base
 /// gives it (v_WB + w x (p_COM - p_WB): the legs' own motion left out, so a swinging leg does
-/// not read as a push), and the host's measured contacts (contact_valid false: none).
-locomotion::GaitMeasurement gait_measurement(const WholeBodyController& c, const std::array<bool, kFeet>& contact,
-                                             bool contact_valid) noexcept;
+/// not read as a push), and the host's measured contacts (nullptr or measured_valid 0: none).
+locomotion::GaitMeasurement gait_measurement(const WholeBodyController& c, const legd_contact_state* contact) noexcept;
+
+/// The walk's command from the host's (plugin ABI): mode WALK walks, any other stands.
+locomotion::GaitCommand gait_command(const legd_command& command) noexcept;
 
 class WholeBodyController {
  public:
