@@ -186,6 +186,7 @@ Scenario parse_scenario(const Value& root, const fs::path& source_root, bool all
           s.ground.slope_axis = axis.normalized();
         }
         if (auto x = g.optional("friction")) s.ground.friction = x->as_double(0.01, 5.0);
+        if (auto x = g.optional("impratio")) s.ground.impratio = x->as_double(1.0, 1000.0);
       });
     }
     if (auto v = m.optional("estimator")) {

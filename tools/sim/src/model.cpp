@@ -295,6 +295,8 @@ BuiltModel build_model(const ModelParams& p) {
     throw std::invalid_argument("legd::sim: timestep must be in (0, 0.005] s");
   if (!(p.ground.friction > 0.0))
     throw std::invalid_argument("legd::sim: ground friction must be > 0");
+  if (!(p.ground.impratio >= 1.0))
+    throw std::invalid_argument("legd::sim: ground impratio must be >= 1");
   if (!(p.ground.slope_axis.norm() > 0.0) || !(std::abs(p.ground.slope) < 1.5))
     throw std::invalid_argument("legd::sim: ground slope needs an axis and |slope| < 1.5 rad");
   if (!std::filesystem::is_regular_file(p.urdf))
@@ -391,6 +393,7 @@ BuiltModel build_model(const ModelParams& p) {
   m->opt.integrator = mjINT_EULER;
   m->opt.cone = mjCONE_ELLIPTIC;
   m->opt.solver = mjSOL_NEWTON;
+  m->opt.impratio = p.ground.impratio;
   set_contact_parameters(m, p, idx);
   return out;
 }

@@ -34,6 +34,11 @@ struct GroundParams {
   double slope = 0.0;                               ///< [rad]
   Eigen::Vector3d slope_axis = Eigen::Vector3d::UnitY();  ///< unit vector, world frame
   double friction = 1.0;                            ///< Coulomb coefficient mu
+  /// MuJoCo's impratio: frictional-to-normal constraint impedance of the elliptic cones.
+  /// 1 (MuJoCo's default): a stance foot under a steady tangential load creeps at a speed
+  /// proportional to it (about 23 mm/s on a 10 degree slope); larger values make friction
+  /// harder (10: a tenth of that). docs/simulation.md
+  double impratio = 1.0;
 };
 
 /// Contact model. MuJoCo's soft contacts: solref = (time constant [s], damping ratio),
