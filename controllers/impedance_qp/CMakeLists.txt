@@ -6,7 +6,7 @@ find_package(yaml-cpp REQUIRED)
 # legd::locomotion (controllers/locomotion).
 legd_add_library(impedance_qp_core STATIC
   SOURCES src/projection.cpp src/impedance.cpp src/contact_qp.cpp
-          src/controller.cpp src/config.cpp
+          src/controller.cpp src/config.cpp src/ground.cpp
   DEPS legd::dynamics legd::qp legd::locomotion legd::controller_api Eigen3::Eigen
   PRIVATE_DEPS yaml-cpp)
 

@@ -109,7 +109,7 @@ PluginConfig load_config(const std::string& path) {
     r.fail(e.mark, "(syntax)", e.msg);
   }
   if (root.IsNull()) return c;
-  r.only(root, "", {"torso", "swing", "contact", "qp", "compensation", "gait"});
+  r.only(root, "", {"torso", "swing", "contact", "qp", "compensation", "gait", "terrain"});
   ControllerSettings& s = c.controller;
   locomotion::WalkSettings& g = c.gait;
   if (const YAML::Node n = root["torso"]) {
@@ -244,6 +244,13 @@ PluginConfig load_config(const std::string& path) {
         g.order[i] = f;
       }
     }
+  }
+  c.ground.normal = s.qp.normal;
+  if (const YAML::Node n = root["terrain"]) {
+    r.only(n, "terrain", {"torso_alignment", "com_shift", "shift_time"});
+    r.opt(n, "shift_time", "terrain", c.ground.shift_time, 0.0, 20.0, "s");
+    r.opt(n, "torso_alignment", "terrain", c.ground.torso_alignment, 0.0, 1.0, "(of the slope)");
+    r.opt(n, "com_shift", "terrain", c.ground.com_shift, 0.0, 1.0, "");
   }
   if (!latch_window_set) s.latch_window = g.period;  // compensation: one gait cycle
   return c;

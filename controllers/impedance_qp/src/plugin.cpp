@@ -6,6 +6,7 @@
 // activate:  latches the posture: the gait starts standing on the measured feet.
 // update:    state -> gait targets -> impedance tasks -> QP -> joint torques + status.
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -16,6 +17,7 @@
 #include "legd/dynamics/urdf.hpp"
 #include "legd/impedance_qp/config.hpp"
 #include "legd/impedance_qp/controller.hpp"
+#include "legd/impedance_qp/ground.hpp"
 #include "legd/locomotion/static_walk.hpp"
 
 namespace {
@@ -59,6 +61,7 @@ class ImpedanceQp {
     for (int i = 0; i < iq::kNj; ++i) s.qp.torque_limit[i] = std::min(s.qp.torque_limit[i], info.torque_limit[i]);
     controller_ = std::make_unique<iq::WholeBodyController>(std::move(model), s);
     gait_ = std::make_unique<loco::StaticWalk>(cfg.gait);  // throws for inconsistent settings
+    ground_ = iq::GroundFrame(cfg.ground);
     static constexpr const char* axes[6] = {"x", "y", "z", "roll", "pitch", "yaw"};
     for (int i = 0; i < 6; ++i) {
       const bool lin = i < 3;
@@ -93,9 +96,22 @@ class ImpedanceQp {
     std::array<iq::Vec3, iq::kFeet> feet;
     for (int f = 0; f < iq::kFeet; ++f) feet[static_cast<std::size_t>(f)] = controller_->p_foot(f);
     const iq::Mat3& R = controller_->R_WB();
-    const double yaw = std::atan2(R(1, 0), R(0, 0));
+    double yaw = std::atan2(R(1, 0), R(0, 0));
     iq::Vec3 start = controller_->p_com();
     start.z() = controller_->p_WB().z();
+    if (!ground_.level()) {
+      // The walk runs in the ground frame (ground.hpp), its origin the mean foot of now.
+      iq::Vec3 o = iq::Vec3::Zero();
+      for (const iq::Vec3& p : feet) o += p / iq::kFeet;
+      ground_.set_origin(o);
+      blend_from_ = ground_.settings().shift_time > 0.0 ? ground_.blend_over_origin(controller_->p_com()) : 1.0;
+      ground_.set_blend(blend_from_, 0.0);
+      activated_t_ = time(st);
+      for (iq::Vec3& p : feet) p = ground_.point_to_ground(p);
+      yaw = ground_.yaw_of(R);
+      start = ground_.point_to_ground(controller_->p_com());
+      start.z() = ground_.point_to_ground(controller_->p_WB()).z();
+    }
     gait_->reset(time(st), feet, start, yaw);
     last_t_ = time(st);
     active_ = true;
@@ -110,9 +126,23 @@ class ImpedanceQp {
     last_t_ = t;
     iq::WholeBodyController& c = *controller_;
     c.set_state(q_, v_);
-    const loco::GaitTargets& g = gait_->update(t, iq::gait_command(st.command), iq::gait_measurement(c, &st.contact));
+    const loco::GaitMeasurement m = iq::gait_measurement(c, &st.contact);
+    const bool level = ground_.level();
+    if (!level) {
+      // The shift blends in over shift_time after activation (minimum jerk), from where the
+      // COM stood over the feet then.
+      const double T = ground_.settings().shift_time;
+      const double u = T > 0.0 ? std::clamp((t - activated_t_) / T, 0.0, 1.0) : 1.0;
+      const double b = blend_from_ + (1.0 - blend_from_) * u * u * u * (10.0 - 15.0 * u + 6.0 * u * u);
+      const double b_rate =
+          T > 0.0 && u < 1.0 ? (1.0 - blend_from_) * 30.0 * u * u * (1.0 - u) * (1.0 - u) / T : 0.0;
+      ground_.set_blend(b, b_rate);
+    }
+    const loco::GaitTargets& g =
+        gait_->update(t, iq::gait_command(st.command), level ? m : ground_.to_ground(m));
 
-    const iq::Targets tg = iq::make_targets(g, c.p_com() - c.p_WB(), c.settings().com_task);
+    const iq::Targets tg = level ? iq::make_targets(g, c.p_com() - c.p_WB(), c.settings().com_task)
+                                 : ground_.targets(g, c.p_com(), c.p_WB(), c.settings().com_task);
     if (!c.compute_motion_torque(tg)) return LEGD_STATUS_FAILED;
     c.update_estimate(dt);
     const iq::ContactQpResult& r = c.solve_qp();
@@ -228,9 +258,12 @@ class ImpedanceQp {
 
   std::unique_ptr<iq::WholeBodyController> controller_;
   std::unique_ptr<loco::StaticWalk> gait_;
+  iq::GroundFrame ground_;  // the walk's ground plane (level: not used)
   Eigen::Matrix<double, 19, 1> q_ = Eigen::Matrix<double, 19, 1>::Zero();
   iq::Vec18 v_ = iq::Vec18::Zero();
   double last_t_ = 0.0;
+  double activated_t_ = 0.0;  // [s] time of the last activate (the ground shift's blend)
+  double blend_from_ = 1.0;   // the ground shift's blend at activation
   bool active_ = false;
   std::array<legd_param_desc, kParamCount> params_{};
 };

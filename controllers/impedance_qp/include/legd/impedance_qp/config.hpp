@@ -5,6 +5,7 @@
 #include <string>
 
 #include "legd/impedance_qp/controller.hpp"
+#include "legd/impedance_qp/ground.hpp"
 #include "legd/locomotion/static_walk.hpp"
 
 namespace legd::impedance_qp {
@@ -12,6 +13,7 @@ namespace legd::impedance_qp {
 struct PluginConfig {
   ControllerSettings controller;
   locomotion::WalkSettings gait;
+  GroundSettings ground;  ///< the walk's ground plane: normal contact.normal, terrain.*
 };
 
 /// Reads `path` (empty: all defaults). Unknown keys, wrong types and values out of range
