@@ -1,15 +1,17 @@
 # slope_down (issue 12, the paper's Fig. 8): walk 1 m down a 30 degree slope. The ground
 # falls towards +x (slope +30 deg about +y), the controller has the slope's contact normal
-# (slope_down_controller.yaml), the estimator does not assume flat ground. Crawl at
-# 0.1 m/s down from 1 s, estimated state, model error on. Pass: no fall, 1 m down the
-# slope (full run only). --short: 10 s.
+# (slope_down_controller.yaml: the walk on that plane, docs/controller.md "Slopes"), the
+# estimator does not assume flat ground; impratio 10: MuJoCo's soft friction would
+# otherwise let the stance feet creep downhill at about the crawl's speed
+# (docs/simulation.md). Crawl at 0.1 m/s down from 1 s, estimated state, model error on.
+# Pass: no fall, 1 m down the slope (full run only). --short: 10 s.
 name: slope_down
 duration: 14.0
 short_duration: 10.0
 seed: 1
 state: estimated
 model_error: {mass: 0.10, com: 0.02, inertia: 0.10}
-ground: {slope_deg: 30, slope_axis: [0, 1, 0], friction: 1.0}
+ground: {slope_deg: 30, slope_axis: [0, 1, 0], friction: 1.0, impratio: 10}
 estimator: {use_foot_height: false}
 controller_config: tools/scenario/scenarios/slope_down_controller.yaml
 stop_on_fall: true
