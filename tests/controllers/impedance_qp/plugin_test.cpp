@@ -3,7 +3,9 @@
 // configure errors that name the key and the reason.
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cstring>
+#include <numbers>
 #include <filesystem>
 #include <fstream>
 
@@ -95,6 +97,46 @@ TEST(Plugin, ConfiguresDeclaresParametersAndStandsWithoutAllocating) {
   EXPECT_EQ(out.status.plugin_status & 0xF, 0) << "standing";
 }
 
+// On a configured slope (the scenario's 30 degree controller file) the plugin stands and
+// walks on a frozen robot standing on that plane without allocating, its torques finite
+// and within the limits, and its torso target the slope's (no orientation error at rest).
+TEST(Plugin, OnAConfiguredSlopeStandsAndWalksWithoutAllocating) {
+  auto c = make_controller(kPlugin, legd::testing::source_path("tools/scenario/scenarios/slope_up_controller.yaml"),
+                           info());
+  legd_robot_state s = standing();
+  // The standing robot turned with the plane: R_y(-30 deg) about the world origin.
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(-30.0 * std::numbers::pi / 180.0, Vec3::UnitY()));
+  const Vec3 p = q * Vec3(s.base.p_WB[0], s.base.p_WB[1], s.base.p_WB[2]);
+  for (int i = 0; i < 3; ++i) s.base.p_WB[i] = p[i];
+  s.base.q_WB[0] = q.w();
+  s.base.q_WB[1] = q.x();
+  s.base.q_WB[2] = q.y();
+  s.base.q_WB[3] = q.z();
+  legd_controller_output out;
+  std::size_t allocations = 0;
+  int failures = 0;
+  double max_orientation_error = 0.0;
+  {
+    legd::testing::AllocationCounter counter;
+    failures += c->activate(s) != LEGD_STATUS_OK;
+    for (int i = 0; i < 2000; ++i) {
+      ++s.tick;
+      if (i == 800) {
+        s.command.mode = LEGD_MODE_WALK;
+        s.command.v_x = 0.1;
+      }
+      failures += c->update(s, out) != LEGD_STATUS_OK;
+      for (int j = 0; j < 12; ++j) failures += !(std::isfinite(out.tau[j]) && std::abs(out.tau[j]) <= 40.0);
+      for (int k = 0; k < 3; ++k)
+        max_orientation_error = std::max(max_orientation_error, std::abs(out.status.torso_orientation_error[k]));
+    }
+    allocations = counter.allocations();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(failures, 0);
+  EXPECT_LT(max_orientation_error, 1e-9) << "the torso target is the slope's";
+}
+
 // The walk is closed loop: on a robot whose measured state does not move (frozen), the COM
 // never reaches the margin in the first swing's triangle, so no leg lifts and the gait
 // reports that it holds (plugin_status phase 3), with every foot in stance.
@@ -126,6 +168,10 @@ TEST(Plugin, ConfigErrorsNameTheKeyAndTheReason) {
       {"gait:\n  perod: 2\n", "gait.perod: unknown key"},
       {"gait:\n  order: [LH, LH, RH, RF]\n", "gait.order[1]: expected each of LF, RF, LH, RH once"},
       {"contact:\n  normal: [0, 0, -1]\n", "contact.normal: must be a unit-length vector with positive z"},
+      {"terrain:\n  com_shift: 2\n", "bad.yaml:2:14: terrain.com_shift: 2 is out of range [0, 1]"},
+      {"terrain:\n  torso_alignment: -0.5\n", "terrain.torso_alignment: -0.5 is out of range [0, 1]"},
+      {"terrain:\n  shift_time: 30\n", "terrain.shift_time: 30 is out of range [0, 20] s"},
+      {"terrain:\n  slope: 30\n", "terrain.slope: unknown key"},
   };
   for (const auto& [text, expected] : cases) {
     std::ofstream(path) << text;
