@@ -49,7 +49,8 @@ double GroundFrame::yaw_of(const Mat3& R_WB) const noexcept {
   return std::atan2(R_GB(1, 0), R_GB(0, 0));
 }
 
-locomotion::GaitMeasurement GroundFrame::to_ground(const locomotion::GaitMeasurement& m) const noexcept {
+locomotion::GaitMeasurement GroundFrame::to_ground(const locomotion::GaitMeasurement& m,
+                                                   const Vec3& p_WB) const noexcept {
   locomotion::GaitMeasurement g = m;
   for (std::size_t i = 0; i < static_cast<std::size_t>(kFeet); ++i) {
     g.feet[i] = point_to_ground(m.feet[i]);
@@ -57,6 +58,7 @@ locomotion::GaitMeasurement GroundFrame::to_ground(const locomotion::GaitMeasure
   }
   g.com = point_to_ground(m.com);
   g.com_vel = velocity_to_ground(m.com_vel, g.com);
+  g.base_z = point_to_ground(p_WB).z();
   return g;
 }
 

@@ -139,7 +139,7 @@ class ImpedanceQp {
       ground_.set_blend(b, b_rate);
     }
     const loco::GaitTargets& g =
-        gait_->update(t, iq::gait_command(st.command), level ? m : ground_.to_ground(m));
+        gait_->update(t, iq::gait_command(st.command), level ? m : ground_.to_ground(m, c.p_WB()));
 
     const iq::Targets tg = level ? iq::make_targets(g, c.p_com() - c.p_WB(), c.settings().com_task)
                                  : ground_.targets(g, c.p_com(), c.p_WB(), c.settings().com_task);

@@ -71,6 +71,21 @@ TEST(Ground, BlendOverOriginPutsThePointOverTheOriginAndVelocitiesFollowTheBlend
   EXPECT_LT(g.velocity_to_ground(v, pg).norm(), 1e-9) << "and back: at rest in G";
 }
 
+TEST(Ground, MeasurementsGoIntoTheGroundFrame) {
+  GroundFrame g(slope(30.0, 0.7));
+  g.set_origin(Vec3(0.1, 0.0, 0.05));
+  locomotion::GaitMeasurement m;
+  m.com = Vec3(0.2, 0.05, 0.6);
+  m.com_vel = Vec3(0.1, 0.0, 0.05);
+  for (int f = 0; f < kFeet; ++f) m.feet[static_cast<std::size_t>(f)] = Vec3(0.1 * f, 0.2, 0.3);
+  const Vec3 p_WB(0.25, 0.0, 0.65);
+  const locomotion::GaitMeasurement r = g.to_ground(m, p_WB);
+  EXPECT_LT((r.com - g.point_to_ground(m.com)).norm(), 1e-12);
+  EXPECT_LT((r.com_vel - g.vector_to_ground(m.com_vel)).norm(), 1e-12);
+  EXPECT_LT((r.feet[2] - g.point_to_ground(m.feet[2])).norm(), 1e-12);
+  EXPECT_NEAR(r.base_z, g.point_to_ground(p_WB).z(), 1e-12) << "the base's height above the plane";
+}
+
 TEST(Ground, TargetsMapTheWalkBackWithTheTorsoOnTheSlope) {
   GroundSettings s = slope(20.0, 1.0);
   s.torso_alignment = 0.5;

@@ -70,8 +70,9 @@ class GroundFrame {
   Mat3 torso_rotation(double yaw) const noexcept { return R_torso_ * Mat3(Eigen::AngleAxisd(yaw, Vec3::UnitZ())); }
   Vec3 torso_rate(double yaw_rate) const noexcept { return R_torso_.col(2) * yaw_rate; }
 
-  /// The walk's measurement (world) expressed in G.
-  locomotion::GaitMeasurement to_ground(const locomotion::GaitMeasurement& m) const noexcept;
+  /// The walk's measurement (world) expressed in G; p_WB: the base origin (world), whose G
+  /// height becomes base_z.
+  locomotion::GaitMeasurement to_ground(const locomotion::GaitMeasurement& m, const Vec3& p_WB) const noexcept;
 
   /// The controller's targets for the walk's targets g (in G). g.com is (COM x, COM y, base
   /// height) in G; the base's offset from the COM is this tick's (p_WB, p_com measured, world).
