@@ -10,7 +10,8 @@ swing:
   damping: [20, 20, 20]                        # D_d [N s/m], Table 3
 contact:
   mu: 0.6                     # friction coefficient of the QP's pyramid, [0.01, 2]
-  normal: [0, 0, 1]           # contact normal, world (unit, z > 0): tilt it for slopes
+  normal: [0, 0, 1]           # contact normal, world (unit, z > 0): tilt it for slopes; a tilted
+                              #   normal also makes the walk run on that plane (terrain below)
   min_normal_force: 10.0      # [N] unilateral constraint n.lambda >= this, [0, 200]
   inscribed_pyramid: false    # true: pyramid edges at mu/sqrt(2) (inside the cone)
   foot_radius: 0.031          # [m] foot sphere radius (URDF collision sphere)
@@ -31,6 +32,13 @@ compensation:
   latch_window_stand: 0.1     # [s] the same while standing (gait in its stand phase), [0, 20]
   relatch: 0                  # re-latches after the first (0: latched once, eq. 29 as printed), [0, 10]
   relatch_delay: 1.0          # [s] after a ramp, wait this long before a re-latch window, [0, 20]
+terrain:
+  # Used only when contact.normal is tilted: the walk then runs in a ground frame on the
+  # plane through the feet at activation, normal contact.normal (docs/controller.md,
+  # "Slopes"); with the level normal these keys change nothing.
+  torso_alignment: 1.0        # of the slope the torso's orientation target follows (1: parallel to the plane), [0, 1]
+  com_shift: 1.0              # the walk balances the COM's projection along the normal (0) ... its gravity projection (1), [0, 1]
+  shift_time: 1.0             # [s] after activation the shift is blended in over this (minimum jerk), [0, 20]
 gait:
   # The closed-loop static walk (controllers/locomotion, docs/controller.md "Static walk").
   # These defaults are the ones the envelope sweep validates (docs/results.md); a change
