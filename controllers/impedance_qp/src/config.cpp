@@ -167,7 +167,7 @@ PluginConfig load_config(const std::string& path) {
                        "foot_offset", "order", "square_up_threshold", "envelope", "zmp_about_reference",
                        "zmp_smoothing", "lift_zmp_margin", "plan_tolerance", "hold_dwell", "max_sag", "capture_deadband",
                        "touchdown_depth", "touchdown_margin", "loss_distance", "touchdown_height", "blocked_gap",
-                       "touchdown_speed", "unload_time", "load_time"});
+                       "touchdown_speed", "unload_time", "load_time", "approach_height", "approach_speed"});
     r.opt(n, "period", "gait", g.period, 0.4, 20.0, "s");
     r.opt(n, "min_period", "gait", g.min_period, 0.4, 20.0, "s");
     if (g.min_period > g.period) r.fail(n.Mark(), "gait.min_period", "must not exceed gait.period");
@@ -194,6 +194,8 @@ PluginConfig load_config(const std::string& path) {
     r.opt(n, "touchdown_speed", "gait", g.touchdown_speed, 0.01, 2.0, "m/s");
     r.opt(n, "unload_time", "gait", g.unload_time, 0.0, 1.0, "s");
     r.opt(n, "load_time", "gait", g.load_time, 0.0, 1.0, "s");
+    r.opt(n, "approach_height", "gait", g.approach_height, 0.0, 0.1, "m");
+    r.opt(n, "approach_speed", "gait", g.approach_speed, 0.0, 2.0, "m/s");
     r.opt(n, "min_margin", "gait", g.min_margin, -0.2, 0.2, "m");
     r.opt(n, "capture_margin", "gait", g.capture_margin, -0.5, 0.2, "m");
     r.opt(n, "emergency_margin", "gait", g.emergency_margin, 0.0, 0.5, "m");

@@ -30,6 +30,7 @@ StaticWalk::StaticWalk(const WalkSettings& settings) : s_(settings) {
   check(s_.vx_forward > 0.0 && s_.vx_backward > 0.0 && s_.vy > 0.0 && s_.yaw_rate > 0.0,
         "envelope limits must be > 0");
   check(s_.touchdown_after >= 0.0 && s_.touchdown_after <= 1.0, "touchdown_after must be in [0, 1]");
+  check(s_.approach_height >= 0.0 && s_.approach_speed >= 0.0, "approach_height and approach_speed must be >= 0");
   check(s_.reach_speed > 0.0 && s_.land_time > 0.0 && s_.contact_loss_ticks > 0, "reach_speed, land_time, "
         "contact_loss_ticks must be > 0");
   std::array<bool, kFeet> seen{};
@@ -322,7 +323,7 @@ void StaticWalk::lift_off(double t, const GaitMeasurement& m) noexcept {
   // by the end of the swing even with some tracking error; the contact ends it there.
   Vec3 aim = foothold_nominal_;
   if (m.contact_valid) aim.z() -= s_.touchdown_depth;
-  swing_[li].start(p0, aim, s_.step_height, sw);
+  swing_[li].start(p0, aim, s_.step_height, sw, s_.approach_height + foothold_nominal_.z() - aim.z(), s_.approach_speed);
   swing_t0_[li] = t;
   leg_[li] = LegState::kSwing;
   contact_run_[li] = 0;
@@ -420,7 +421,8 @@ const GaitTargets& StaticWalk::update(double t, const GaitCommand& cmd_in, const
                                             : Eigen::Vector2d::Zero();
       if (d.norm() > s_.max_correction) d *= s_.max_correction / d.norm();
       const double s = tau / std::max(slot_.touch - slot_.lift, 1e-3);
-      if (s < s_.retarget_until) swing_[l].retarget(tau, foothold_nominal_ + Vec3(d.x(), d.y(), 0.0));
+      // (retarget_until: of the swing's horizontal motion, which an approach ends early)
+      if (tau < s_.retarget_until * swing_[l].horizontal_duration()) swing_[l].retarget(tau, foothold_nominal_ + Vec3(d.x(), d.y(), 0.0));
       const StanceMask tri = kAllStance & ~(1u << slot_.leg);
       // The plan's own capture point may lie outside the triangle (fast walking: the next
       // foot catches it); the robot's may lag it by emergency_margin at most.

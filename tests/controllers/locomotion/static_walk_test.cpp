@@ -27,6 +27,56 @@ TEST(SupportMargin, SignedDistanceToTheEdges) {
   EXPECT_LT(support_margin(feet, 0x7u, Vec3(-0.2, -0.2, 0)), 0.0);
 }
 
+TEST(SwingTrajectory, AnApproachEndsTheHorizontalMotionAndComesStraightDownAtItsSpeed) {
+  const Vec3 p0(0.41, 0.25, 0.0), p1(0.65, 0.20, -0.005);
+  const double T = 0.3, h = 0.015, speed = 0.2, Ta = T - h / speed;  // descent 0.075 s
+  SwingTrajectory s;
+  s.start(p0, p1, 0.05, T, h, speed);
+  EXPECT_NEAR(s.horizontal_duration(), Ta, 1e-12);
+  Vec3 p, v, a, pp, vp, ap;
+  // From the start of the descent: over the foothold, at rest horizontally, going down at
+  // approach_speed, reaching the foothold at the swing's end and resting there.
+  for (double t = Ta; t <= T - 1e-6; t += 0.005) {
+    s.evaluate(t, p, v, a);
+    EXPECT_LT((p.head<2>() - p1.head<2>()).norm(), 1e-9) << t;
+    EXPECT_LT(v.head<2>().norm(), 1e-9) << t;
+    EXPECT_NEAR(v.z(), -speed, 1e-9) << t;
+    EXPECT_NEAR(p.z(), p1.z() + speed * (T - t), 1e-9) << t;
+  }
+  s.evaluate(T, p, v, a);
+  EXPECT_LT((p - p1).norm(), 1e-9);
+  // Continuous (position, velocity, acceleration) into the descent; above the line before it.
+  s.evaluate(Ta - 1e-7, pp, vp, ap);
+  s.evaluate(Ta + 1e-7, p, v, a);
+  EXPECT_LT((p - pp).norm(), 1e-6);
+  EXPECT_LT((v - vp).norm(), 1e-4);
+  EXPECT_LT((a - ap).norm(), 1e-2);
+  s.evaluate(0.5 * Ta, p, v, a);
+  EXPECT_GT(p.z(), 0.04);
+  // A re-target moves the foothold but still arrives at rest when the descent begins.
+  s.retarget(0.5 * Ta, Vec3(0.67, 0.21, 0.0));
+  s.evaluate(Ta, p, v, a);
+  EXPECT_LT((p.head<2>() - Eigen::Vector2d(0.67, 0.21)).norm(), 1e-9);
+  EXPECT_LT(v.head<2>().norm(), 1e-9);
+  // Without an approach (height or speed 0) the swing is the plain one.
+  SwingTrajectory plain, zero;
+  plain.start(p0, p1, 0.05, T);
+  zero.start(p0, p1, 0.05, T, 0.0, speed);
+  for (double t = 0.0; t <= T; t += 0.01) {
+    plain.evaluate(t, p, v, a);
+    zero.evaluate(t, pp, vp, ap);
+    EXPECT_LT((p - pp).norm() + (v - vp).norm(), 1e-12) << t;
+  }
+  plain.evaluate(T, p, v, a);
+  EXPECT_LT(v.norm(), 1e-12);
+  // A descent longer than half the swing is capped there (and faster, to cover its height).
+  SwingTrajectory capped;
+  capped.start(p0, p1, 0.05, T, 0.1, speed);
+  EXPECT_NEAR(capped.horizontal_duration(), 0.5 * T, 1e-12);
+  capped.evaluate(0.75 * T, p, v, a);
+  EXPECT_NEAR(v.z(), -0.1 / (0.5 * T), 1e-9);
+}
+
 std::array<Vec3, kFeet> nominal_feet(const WalkSettings& ws) {
   const double x = ws.foot_offset[0], y = ws.foot_offset[1];
   return {Vec3(x, y, 0), Vec3(x, -y, 0), Vec3(-x, y, 0), Vec3(-x, -y, 0)};

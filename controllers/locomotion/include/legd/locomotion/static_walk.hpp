@@ -101,6 +101,11 @@ struct WalkSettings {
   /// reports the contact (it does once the foot carries weight).
   double blocked_gap = 0.01;
   double touchdown_speed = 0.15;  ///< [m/s] a touch-down counts once the foot moves slower than this
+  /// [m] A swing ends with a vertical descent from this high above the expected ground
+  /// (down to its aim, touchdown_depth below it) at approach_speed: the horizontal motion
+  /// is done by then, so the foot lands without sliding. 0: none.
+  double approach_height = 0.0;
+  double approach_speed = 0.0;   ///< [m/s] (0: no approach)
   double unload_time = 0.1;      ///< [s] a foot is unloaded over this before its lift-off (at most the four-feet phase)
   double load_time = 0.05;       ///< [s] and loaded over this after its touch-down
   // ---- geometry ----
