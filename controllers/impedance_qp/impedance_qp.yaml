@@ -13,6 +13,8 @@ contact:
   normal: [0, 0, 1]           # contact normal, world (unit, z > 0): tilt it for slopes
   min_normal_force: 10.0      # [N] unilateral constraint n.lambda >= this, [0, 200]
   inscribed_pyramid: false    # true: pyramid edges at mu/sqrt(2) (inside the cone)
+  friction_reserve: 10.0      # [N] friction only from the normal force beyond this: |f_t| <= mu (f_n - this); 0: plain pyramid, [0, 200]
+  hold_stiffness: 1000.0      # [N/m] internal forces drive a stance foot that slid back to its foothold (target +k slide); 0: off, [0, 1e5]
   foot_radius: 0.031          # [m] foot sphere radius (URDF collision sphere)
   foot_sphere_offset: 0.02325 # [m] sphere centre above the foot frame, along its z
 qp:
@@ -73,6 +75,8 @@ gait:
   touchdown_height: 0.03      # [m] a measured contact counts within this of the expected ground
   touchdown_depth: 0.02       # [m] with contact sensing, a swing aims this far below the expected ground
   touchdown_speed: 0.15       # [m/s] a touch-down counts once the foot moves slower than this
+  approach_height: 0.0        # [m] a swing ends straight down from this high above the ground (horizontal motion done); 0: none, [0, 0.1]
+  approach_speed: 0.0         # [m/s] ... at this speed (its time at most half the swing); 0: none, [0, 2]
   touchdown_margin: 0.05      # [s] a late swing: the plan expects the foot down this long after its trajectory ends
   blocked_gap: 0.01           # [m] a descending swing foot held this far above its trajectory has met the ground
   reach_depth: 0.06           # [m] a swing that finds no ground reaches this far below its foothold

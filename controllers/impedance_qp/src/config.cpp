@@ -125,7 +125,7 @@ PluginConfig load_config(const std::string& path) {
   }
   if (const YAML::Node n = root["contact"]) {
     r.only(n, "contact", {"mu", "normal", "min_normal_force", "inscribed_pyramid", "foot_radius",
-                          "foot_sphere_offset"});
+                          "foot_sphere_offset", "friction_reserve", "hold_stiffness"});
     r.opt(n, "mu", "contact", s.qp.mu, 0.01, 2.0, "");
     r.opt_vec<3>(n, "normal", "contact", s.qp.normal, -1.0, 1.0, "(world, unit)");
     if (n["normal"] && (s.qp.normal.norm() < 0.5 || s.qp.normal.z() <= 0.0))
@@ -133,6 +133,8 @@ PluginConfig load_config(const std::string& path) {
     s.qp.normal.normalize();
     r.opt(n, "min_normal_force", "contact", s.qp.min_normal_force, 0.0, 200.0, "N");
     r.opt_bool(n, "inscribed_pyramid", "contact", s.qp.inscribed_pyramid);
+    r.opt(n, "friction_reserve", "contact", s.qp.friction_reserve, 0.0, 200.0, "N");
+    r.opt(n, "hold_stiffness", "contact", s.qp.hold_stiffness, 0.0, 1e5, "N/m");
     r.opt(n, "foot_radius", "contact", s.foot_radius, 0.0, 0.1, "m");
     r.opt(n, "foot_sphere_offset", "contact", s.foot_sphere_offset, -0.1, 0.1, "m");
   }

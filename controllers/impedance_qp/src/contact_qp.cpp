@@ -16,13 +16,14 @@ void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2) noexcept {
 }
 
 void friction_rows(double mu_edge, const Vec3& n, const Vec3& t1, const Vec3& t2, double f_min,
-                   Eigen::Matrix<double, 5, 3>& C, Eigen::Matrix<double, 5, 1>& lower) noexcept {
+                   Eigen::Matrix<double, 5, 3>& C, Eigen::Matrix<double, 5, 1>& lower, double reserve) noexcept {
   C.row(0) = n.transpose();                         // eq. (30): n . lambda >= f_min
   C.row(1) = (mu_edge * n - t1).transpose();        // eq. (31) linearised: 4 edges
   C.row(2) = (mu_edge * n + t1).transpose();
   C.row(3) = (mu_edge * n - t2).transpose();
   C.row(4) = (mu_edge * n + t2).transpose();
-  lower << f_min, 0.0, 0.0, 0.0, 0.0;
+  const double r = mu_edge * reserve;  // mu (n . lambda - reserve) -+ t . lambda >= 0
+  lower << f_min, r, r, r, r;
 }
 
 ContactQp::ContactQp(const ContactQpSettings& settings)
@@ -30,6 +31,7 @@ ContactQp::ContactQp(const ContactQpSettings& settings)
       problem_({kNj, 0, kFeet * kRowsPerFoot}),
       solver_({kNj, 0, kFeet * kRowsPerFoot}) {
   result_.lambda.resize(0);
+  for (Vec3& d : offsets_) d.setZero();  // (Eigen leaves a default-constructed vector unset)
 }
 
 Vec12 motion_to_joint_torque(const Mat18& P, const Vec18& x, double tolerance) noexcept {
@@ -205,10 +207,20 @@ const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18
     T.row(0) = t1.transpose();
     T.row(1) = t2.transpose();
     const Vec12 tau_rs = tau_r + tau_s;
+    int foot_of[kFeet] = {0, 0, 0, 0};  // stance slot -> foot
+    for (int f = 0, j = 0; f < kFeet; ++f)
+      if (in_stance(stance, f) && j < kFeet) foot_of[j++] = f;
     for (int i = 0; i < n_stance; ++i) {
       const Eigen::Matrix<double, 2, kNj> TA = T.lazyProduct(A_.middleRows<3>(3 * i));
       TAN.middleRows<2>(2 * i).noalias() = TA.lazyProduct(N);
       c.segment<2>(2 * i) = TA * tau_rs + T * rho_.segment<3>(3 * i);
+      if (settings_.hold_stiffness > 0.0 && i < kFeet) {
+        // Target +k d_t: c is the tangential force at the null-space origin less the target.
+        Eigen::Vector2d d = T * offsets_[static_cast<std::size_t>(foot_of[i])];
+        if (!(d.allFinite())) d.setZero();
+        if (d.norm() > kHoldRange) d *= kHoldRange / d.norm();
+        c.segment<2>(2 * i) -= settings_.hold_stiffness * d;
+      }
     }
     const double w = settings_.tangential_weight;
     H.noalias() += w * TAN.transpose().lazyProduct(TAN);
@@ -239,7 +251,7 @@ const ContactQpResult& ContactQp::solve(const ProjectedDynamics& pd, const Mat18
   const double mu_edge = settings_.inscribed_pyramid ? settings_.mu / std::sqrt(2.0) : settings_.mu;
   Eigen::Matrix<double, 5, 3> C;
   Eigen::Matrix<double, 5, 1> lower;
-  friction_rows(mu_edge, n, t1, t2, settings_.min_normal_force, C, lower);
+  friction_rows(mu_edge, n, t1, t2, settings_.min_normal_force, C, lower, settings_.friction_reserve);
   int slot = 0;
   for (int f = 0; f < kFeet; ++f) {
     const int r0 = kRowsPerFoot * f;

@@ -78,6 +78,7 @@ WholeBodyController::WholeBodyController(dynamics::Model model, const Controller
   Jc_drift_.resize(0);
   for (auto& J : J_foot_) J.setZero();
   for (auto& e : e_s_) e.setZero();
+  for (auto& d : slide_) d.setZero();
 }
 
 void WholeBodyController::set_state(const Eigen::Matrix<double, 19, 1>& q, const Vec18& v) noexcept {
@@ -188,7 +189,22 @@ const ContactQpResult& WholeBodyController::solve_qp() noexcept {
   return qp_.solve(pd_, M_, h_, stance_, tau_m_, Js_);
 }
 
+void WholeBodyController::integrate_slides(double dt) noexcept {
+  // The slide of each stance foot since it joined the stance: the integral of its contact
+  // point's velocity as a point of the shank (a rolling foot sphere has none), for the
+  // QP's foothold hold. The base estimate's velocity error enters every foot alike (a
+  // translation or rotation of the stance), which the hold ignores.
+  for (int f = 0; f < kFeet; ++f) {
+    const std::size_t i = static_cast<std::size_t>(f);
+    if (in_stance(stance_, f) && in_stance(slide_stance_, f) && dt > 0.0 && dt < 0.1) slide_[i] += v_foot(f) * dt;
+    else slide_[i].setZero();
+  }
+  slide_stance_ = stance_;
+  qp_.set_foot_offsets(slide_);
+}
+
 void WholeBodyController::update_estimate(double dt) noexcept {
+  integrate_slides(dt);
   // eq. (26), practical form (section 5.1.2): F_hat = K_d e (e = x - x_d), low-passed. It
   // estimates the wrench on the torso that the model does not explain (world).
   const Vec6 live = s_.torso_stiffness.cwiseProduct(e_b_);

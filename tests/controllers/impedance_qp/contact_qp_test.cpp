@@ -35,6 +35,13 @@ TEST(FrictionRows, InsideTheConeSatisfiesOutsideViolates) {
     friction_rows(mu / std::sqrt(2.0), n, t1, t2, f_min, C, lower);
     EXPECT_TRUE(ok(100.0 * n + 35.0 * t1 + 35.0 * t2));   // |t| = 49.5 < 50: inside both
     EXPECT_FALSE(ok(100.0 * n + 40.0 * t1));              // inside the cone, outside the pyramid
+    // With a reserve the pyramid's apex is at n . lambda = reserve: a foot at the least
+    // normal force may carry no tangential force, a loaded one mu (f_n - reserve).
+    friction_rows(mu, n, t1, t2, f_min, C, lower, f_min);
+    EXPECT_TRUE(ok((f_min + 1e-9) * n));
+    EXPECT_FALSE(ok(f_min * n + 0.5 * t1));
+    EXPECT_TRUE(ok(100.0 * n + 44.0 * t1));               // 44 < 0.5 (100 - 10)
+    EXPECT_FALSE(ok(100.0 * n - 46.0 * t2));              // 46 > 45
   }
 }
 
@@ -157,6 +164,47 @@ TEST_F(Qp, ActiveFrictionAndTorqueConstraintsHoldAtTheSolution) {
   ASSERT_EQ(r2.status, qp::Status::kOptimal);
   EXPECT_LE(r2.tau.cwiseAbs().maxCoeff(), limit + 1e-9);
   EXPECT_NE(r2.active_bits >> 20, 0u) << "a torque bound is active";
+}
+
+TEST_F(Qp, TheFootholdHoldMovesInternalForcesOnlyAndIgnoresAShiftOrTurnOfTheStance) {
+  ASSERT_TRUE(c_.compute_motion_torque(hold()));
+  ContactQpSettings s = c_.settings().qp;
+  s.hold_stiffness = 1000.0;
+  ContactQp qp(s);
+  const MatK18 none(0, kNv);
+  const auto solve = [&](const std::array<Vec3, kFeet>& d) {
+    qp.set_foot_offsets(d);
+    return qp.solve(c_.projection(), c_.M(), c_.h(), kAllStance, c_.tau_m(), none);
+  };
+  std::array<Vec3, kFeet> zero;
+  for (Vec3& z : zero) z.setZero();
+  const ContactQpResult r0 = solve(zero);
+  ASSERT_EQ(r0.status, qp::Status::kOptimal);
+  // LF crept 5 mm outward (+y): its ground force turns toward +y, which drives it back on a
+  // creeping contact; the others balance it, and the motion (tracking cost) is the same.
+  std::array<Vec3, kFeet> d = zero;
+  d[0] = Vec3(0.0, 0.005, 0.0);
+  const ContactQpResult r1 = solve(d);
+  ASSERT_EQ(r1.status, qp::Status::kOptimal);
+  EXPECT_GT(r1.lambda[1] - r0.lambda[1], 1.0);
+  Vec3 net = Vec3::Zero();
+  for (int i = 0; i < kFeet; ++i) net += r1.lambda.segment<3>(3 * i) - r0.lambda.segment<3>(3 * i);
+  EXPECT_LT(net.norm(), 1e-6) << "internal forces only";
+  EXPECT_NEAR(r1.cost, r0.cost, 1e-9 * (1.0 + r0.cost));
+  // All feet moved alike, or the stance turned about its centroid (what an error of the
+  // base estimate looks like): nothing changes.
+  Vec3 centre = Vec3::Zero();
+  for (int f = 0; f < kFeet; ++f) centre += c_.p_foot(f) / kFeet;
+  std::array<Vec3, kFeet> shift = zero, turn = zero;
+  for (int f = 0; f < kFeet; ++f) {
+    shift[static_cast<std::size_t>(f)] = Vec3(0.01, -0.004, 0.0);
+    turn[static_cast<std::size_t>(f)] = Vec3(0.0, 0.0, 0.02).cross(c_.p_foot(f) - centre);
+  }
+  for (const auto& o : {shift, turn}) {
+    const ContactQpResult r = solve(o);
+    ASSERT_EQ(r.status, qp::Status::kOptimal);
+    EXPECT_LT((r.lambda - r0.lambda).norm(), 1e-6);
+  }
 }
 
 TEST_F(Qp, SwingNullSpaceVariantKeepsTheConstraintsOnTheFinalTorque) {

@@ -126,6 +126,10 @@ TEST(Plugin, ConfigErrorsNameTheKeyAndTheReason) {
       {"gait:\n  perod: 2\n", "gait.perod: unknown key"},
       {"gait:\n  order: [LH, LH, RH, RF]\n", "gait.order[1]: expected each of LF, RF, LH, RH once"},
       {"contact:\n  normal: [0, 0, -1]\n", "contact.normal: must be a unit-length vector with positive z"},
+      {"contact:\n  friction_reserve: -1\n", "bad.yaml:2:21: contact.friction_reserve: -1 is out of range [0, 200]"},
+      {"contact:\n  hold_stiffness: 2e5\n", "contact.hold_stiffness: 200000 is out of range [0, 100000]"},
+      {"gait:\n  approach_height: 0.2\n", "gait.approach_height: 0.2 is out of range [0, 0.1]"},
+      {"gait:\n  approach_speed: -0.1\n", "gait.approach_speed: -0.1 is out of range [0, 2]"},
   };
   for (const auto& [text, expected] : cases) {
     std::ofstream(path) << text;

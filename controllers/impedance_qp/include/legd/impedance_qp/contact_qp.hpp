@@ -55,6 +55,12 @@ struct ContactQpSettings {
   Vec3 normal = Vec3::UnitZ();        ///< contact normal (world), any non-zero length
   double min_normal_force = 10.0;     ///< [N] f_min
   bool inscribed_pyramid = false;     ///< true: edges at mu / sqrt(2) (inside the cone)
+  /// [N] Friction only from the normal force beyond this: |t . lambda| <= mu (n . lambda -
+  /// reserve). A foot at the least normal force (just landed, loading, or about to lift)
+  /// is then asked for no tangential force, which it could not carry where the real contact
+  /// force differs from the model's (the default is min_normal_force's); 0: the plain
+  /// pyramid.
+  double friction_reserve = 10.0;
   Vec12 torque_limit = Vec12::Constant(40.0);  ///< [Nm] per joint
   double regularization = 1e-4;       ///< epsilon (dimensionless: Nm^2 per Nm^2)
   /// w of the internal-force term (ours): w/2 |T lambda|^2 over the tangential contact
@@ -67,16 +73,30 @@ struct ContactQpSettings {
   /// its share gradually, so no contact force steps at a lift-off or a touch-down.
   /// [Nm^2 / N^2]; 0: off.
   double unload_weight = 0.1;
+  /// [N/m] k of the foothold hold (ours): the tangential term's target for each stance foot
+  /// is +k d_t instead of 0, d_t the tangential part of the foot's slide since it joined
+  /// the stance (set_foot_offsets, at most kHoldRange). A contact that creeps (soft, or
+  /// slippery, under a sustained tangential force) moves against its ground force, so this
+  /// internal force drives a crept foot back to its foothold; on a contact that holds it
+  /// never builds up. It moves internal forces only: a slide of all feet together, or a
+  /// rotation of the stance (the base estimate's errors, not a slide), asks nothing.
+  /// Needs tangential_weight > 0; 0: off.
+  double hold_stiffness = 1000.0;
 };
+
+/// [m] Largest foothold displacement the hold acts on (beyond it the foot is lost or re-placed).
+inline constexpr double kHoldRange = 0.02;
 
 /// Orthonormal tangents (t1, t2) of a unit normal n (t1 along world x projected on the plane,
 /// or world y when n is close to x); t1 x t2 = n.
 void tangent_basis(const Vec3& n, Vec3& t1, Vec3& t2) noexcept;
 
 /// The 5 rows C of one foot's unilateral + pyramid constraints, C lambda >= lower.
-/// n unit normal, t1, t2 tangents; mu_edge the pyramid slope (mu, or mu / sqrt(2)).
+/// n unit normal, t1, t2 tangents; mu_edge the pyramid slope (mu, or mu / sqrt(2));
+/// reserve [N]: the pyramid's apex at n . lambda = reserve (ContactQpSettings).
 void friction_rows(double mu_edge, const Vec3& n, const Vec3& t1, const Vec3& t2, double f_min,
-                   Eigen::Matrix<double, 5, 3>& C, Eigen::Matrix<double, 5, 1>& lower) noexcept;
+                   Eigen::Matrix<double, 5, 3>& C, Eigen::Matrix<double, 5, 1>& lower,
+                   double reserve = 0.0) noexcept;
 
 struct ContactQpResult {
   Vec12 tau = Vec12::Zero();            ///< [Nm] final joint torques
@@ -108,6 +128,9 @@ class ContactQp {
   /// Load factors of the feet (LF, RF, LH, RH) for the next solve: 1 fully loaded, 0 to be
   /// unloaded (unload_weight). Real-time safe.
   void set_loads(const std::array<double, kFeet>& loads) noexcept { loads_ = loads; }
+  /// Displacements of the feet (LF, RF, LH, RH) from their footholds, world, for the next
+  /// solve (hold_stiffness; swing feet ignored). Real-time safe.
+  void set_foot_offsets(const std::array<Vec3, kFeet>& d) noexcept { offsets_ = d; }
 
   const ContactQpResult& result() const noexcept { return result_; }
   const qp::Problem& problem() const noexcept { return problem_; }
@@ -124,6 +147,7 @@ class ContactQp {
   VecK rho_;
   StanceMask last_stance_ = 0xFFu;
   std::array<double, kFeet> loads_{1.0, 1.0, 1.0, 1.0};
+  std::array<Vec3, kFeet> offsets_{};
 };
 
 /// (P B)^+ x for a motion-space vector x (eq. 24): the joint torques (12) whose motion-space

@@ -178,6 +178,9 @@ class WholeBodyController {
   Vec3 p_torso_ = Vec3::Zero();  // the torso task's position: (COM x, y, base z) or the base
   std::array<Mat3x18, kFeet> J_foot_{};
   std::array<Vec3, kFeet> foot_drift_{}, p_foot_{};
+  std::array<Vec3, kFeet> slide_{};  // [m] stance feet's slide since touch-down (integrate_slides)
+  StanceMask slide_stance_ = 0;
+  void integrate_slides(double dt) noexcept;
   Vec3 p_WB_ = Vec3::Zero(), p_com_ = Vec3::Zero();
   Mat3 R_WB_ = Mat3::Identity();
   StanceMask stance_ = kAllStance;
