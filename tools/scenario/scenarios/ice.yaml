@@ -6,7 +6,8 @@
 # of its contact point from touch-down to lift-off, rolling excluded, summed; slip_path,
 # reported, is the path length, with the soft contacts' back-and-forth creep).
 # ice_mu03.yaml is the same walk with controller mu 0.3 (reported: the slipping the paper
-# warns of). --short: 10 s.
+# warns of). --short: 10 s. The controller's touch-down for the slippery floor (each
+# swing ends straight down onto its foothold, a lower step) is ice_controller.yaml's.
 name: ice
 duration: 33.0
 short_duration: 10.0
@@ -14,6 +15,7 @@ seed: 1
 state: estimated
 model_error: {mass: 0.10, com: 0.02, inertia: 0.10}
 stop_on_fall: true
+controller_config: tools/scenario/scenarios/ice_controller.yaml
 ground: {friction: 0.22}
 controller_params:
   - {name: contact.mu, value: 0.2}

@@ -1,6 +1,7 @@
 # ice_mu03 (issue 12, the paper's Fig. 7 caveat): ice.yaml with the controller told mu 0.3
 # on the 0.22 floor: the QP allows tangential forces the floor cannot carry and the feet
-# slip. Reported, not judged (no criteria): the slip and distance against ice.yaml's.
+# slip. Reported, not judged (no criteria): the slip and distance against ice.yaml's
+# (the same ice_controller.yaml).
 name: ice_mu03
 duration: 33.0
 short_duration: 10.0
@@ -8,6 +9,7 @@ seed: 1
 state: estimated
 model_error: {mass: 0.10, com: 0.02, inertia: 0.10}
 stop_on_fall: true
+controller_config: tools/scenario/scenarios/ice_controller.yaml
 ground: {friction: 0.22}
 controller_params:
   - {name: contact.mu, value: 0.3}
