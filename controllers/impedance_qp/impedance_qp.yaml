@@ -76,7 +76,7 @@ gait:
   touchdown_depth: 0.02       # [m] with contact sensing, a swing aims this far below the expected ground
   touchdown_speed: 0.15       # [m/s] a touch-down counts once the foot moves slower than this
   approach_height: 0.0        # [m] a swing ends straight down from this high above the ground (horizontal motion done); 0: none, [0, 0.1]
-  approach_speed: 0.0         # [m/s] ... at this speed (its time at most half the swing); 0: none, [0, 2]
+  approach_speed: 0.0         # [m/s] ... at this speed (its time at most a quarter of the swing); 0: none, [0, 2]
   touchdown_margin: 0.05      # [s] a late swing: the plan expects the foot down this long after its trajectory ends
   blocked_gap: 0.01           # [m] a descending swing foot held this far above its trajectory has met the ground
   reach_depth: 0.06           # [m] a swing that finds no ground reaches this far below its foothold

@@ -21,8 +21,8 @@ void SwingTrajectory::start(const Vec3& p0, const Vec3& p1, double height, doubl
   target_ = p1;
   height_ = height;
   duration_ = planned_ = std::max(duration, 1e-3);
-  // The descent's time, at most half the swing (then faster, to cover approach_height).
-  approach_ = approach_speed > 0.0 && approach_height > 0.0 ? std::min(approach_height / approach_speed, 0.5 * planned_) : 0.0;
+  // The descent's time, at most a quarter of the swing (then faster, to cover approach_height).
+  approach_ = approach_speed > 0.0 && approach_height > 0.0 ? std::min(approach_height / approach_speed, 0.25 * planned_) : 0.0;
   approach_speed_ = approach_ > 0.0 ? approach_height / approach_ : 0.0;
   xy_from_ = 0.0;
   xy_.restart(p0.head<2>(), Eigen::Vector2d::Zero(), Eigen::Vector2d::Zero(), p1.head<2>(), planned_ - approach_);

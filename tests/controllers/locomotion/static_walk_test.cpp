@@ -69,12 +69,13 @@ TEST(SwingTrajectory, AnApproachEndsTheHorizontalMotionAndComesStraightDownAtIts
   }
   plain.evaluate(T, p, v, a);
   EXPECT_LT(v.norm(), 1e-12);
-  // A descent longer than half the swing is capped there (and faster, to cover its height).
+  // A descent longer than a quarter of the swing is capped there (and faster, to cover its
+  // height).
   SwingTrajectory capped;
   capped.start(p0, p1, 0.05, T, 0.1, speed);
-  EXPECT_NEAR(capped.horizontal_duration(), 0.5 * T, 1e-12);
-  capped.evaluate(0.75 * T, p, v, a);
-  EXPECT_NEAR(v.z(), -0.1 / (0.5 * T), 1e-9);
+  EXPECT_NEAR(capped.horizontal_duration(), 0.75 * T, 1e-12);
+  capped.evaluate(0.9 * T, p, v, a);
+  EXPECT_NEAR(v.z(), -0.1 / (0.25 * T), 1e-9);
 }
 
 std::array<Vec3, kFeet> nominal_feet(const WalkSettings& ws) {

@@ -69,7 +69,7 @@ class SwingTrajectory {
  public:
   /// Lift-off from p0 toward p1 in `duration` seconds with apex `height` above the line,
   /// ending with a vertical descent from `approach_height` above p1 at `approach_speed`
-  /// [m/s] (it takes approach_height / approach_speed, at most half the swing; 0: none).
+  /// [m/s] (it takes approach_height / approach_speed, at most a quarter of the swing; 0: none).
   void start(const Vec3& p0, const Vec3& p1, double height, double duration, double approach_height = 0.0,
              double approach_speed = 0.0) noexcept;
   /// Moves the foothold to p1 (xy) from time t since lift-off on: the horizontal part
