@@ -14,7 +14,7 @@ contact:
   min_normal_force: 10.0      # [N] unilateral constraint n.lambda >= this, [0, 200]
   inscribed_pyramid: false    # true: pyramid edges at mu/sqrt(2) (inside the cone)
   friction_reserve: 10.0      # [N] friction only from the normal force beyond this: |f_t| <= mu (f_n - this); 0: plain pyramid, [0, 200]
-  hold_stiffness: 1000.0      # [N/m] internal forces drive a stance foot that slid back to its foothold (target +k slide); 0: off, [0, 1e5]
+  hold_stiffness: 0.0         # [N/m] internal forces drive a stance foot that slid back to its foothold (target +k slide); 0: off, [0, 1e5]
   foot_radius: 0.031          # [m] foot sphere radius (URDF collision sphere)
   foot_sphere_offset: 0.02325 # [m] sphere centre above the foot frame, along its z
 qp:

@@ -81,7 +81,7 @@ struct ContactQpSettings {
   /// never builds up. It moves internal forces only: a slide of all feet together, or a
   /// rotation of the stance (the base estimate's errors, not a slide), asks nothing.
   /// Needs tangential_weight > 0; 0: off.
-  double hold_stiffness = 1000.0;
+  double hold_stiffness = 0.0;
 };
 
 /// [m] Largest foothold displacement the hold acts on (beyond it the foot is lost or re-placed).
