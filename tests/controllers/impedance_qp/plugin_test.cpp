@@ -172,6 +172,10 @@ TEST(Plugin, ConfigErrorsNameTheKeyAndTheReason) {
       {"terrain:\n  torso_alignment: -0.5\n", "terrain.torso_alignment: -0.5 is out of range [0, 1]"},
       {"terrain:\n  shift_time: 30\n", "terrain.shift_time: 30 is out of range [0, 20] s"},
       {"terrain:\n  slope: 30\n", "terrain.slope: unknown key"},
+      {"contact:\n  friction_reserve: -1\n", "bad.yaml:2:21: contact.friction_reserve: -1 is out of range [0, 200]"},
+      {"contact:\n  hold_stiffness: 2e5\n", "contact.hold_stiffness: 200000 is out of range [0, 100000]"},
+      {"gait:\n  approach_height: 0.2\n", "gait.approach_height: 0.2 is out of range [0, 0.1]"},
+      {"gait:\n  approach_speed: -0.1\n", "gait.approach_speed: -0.1 is out of range [0, 2]"},
   };
   for (const auto& [text, expected] : cases) {
     std::ofstream(path) << text;
