@@ -38,7 +38,7 @@ TEST(ScenarioFile, ReadsEveryKey) {
       "controller_params: [{name: contact.mu, value: 0.2}]\n"
       "state: estimated\n"
       "model_error: {mass: 0.1, com: 0.02, inertia: 0.1}\n"
-      "ground: {slope_deg: 30, slope_axis: [0, 2, 0], friction: 0.22}\n"
+      "ground: {slope_deg: 30, slope_axis: [0, 2, 0], friction: 0.22, impratio: 10}\n"
       "estimator: {use_foot_height: false, kinematic_velocity_std: 0.05}\n"
       "stop_on_fall: true\n"
       "commands:\n"
@@ -73,6 +73,7 @@ TEST(ScenarioFile, ReadsEveryKey) {
   EXPECT_NEAR(s.ground.slope, 30.0 * 3.14159265358979 / 180.0, 1e-12);
   EXPECT_EQ(s.ground.slope_axis, Eigen::Vector3d::UnitY());
   EXPECT_EQ(s.ground.friction, 0.22);
+  EXPECT_EQ(s.ground.impratio, 10.0);
   EXPECT_EQ(s.estimator.at("use_foot_height"), 0.0);
   EXPECT_TRUE(s.stop_on_fall);
   ASSERT_EQ(s.commands.size(), 2u);
@@ -110,6 +111,7 @@ TEST(ScenarioFile, DefaultsAreTheOldRunner) {
   EXPECT_FALSE(s.model_error.any());
   EXPECT_EQ(s.ground.slope, 0.0);
   EXPECT_EQ(s.ground.friction, 1.0);
+  EXPECT_EQ(s.ground.impratio, 1.0);  // MuJoCo's default unless given
   EXPECT_EQ(s.controller_config, "/src/controllers/impedance_qp/impedance_qp.yaml");
   ASSERT_EQ(s.commands.size(), 1u);  // stand
   EXPECT_FALSE(s.commands[0].walk);
@@ -168,6 +170,7 @@ TEST(ScenarioFile, BadValuesAndCombinations) {
   EXPECT_THAT(error_of(kHead + "metrics: [{name: m, kind: fall}]\ncriteria: [{metric: m, target: 1}]\n"),
               HasSubstr("a target needs rel_tol"));
   EXPECT_THAT(error_of(kHead + "ground: {slope_deg: 80}\n"), HasSubstr("80 is out of range [-60, 60]"));
+  EXPECT_THAT(error_of(kHead + "ground: {impratio: 0.5}\n"), HasSubstr("0.5 is out of range [1, 1000]"));
   EXPECT_THAT(error_of(kHead + "model_error: {mass: 1.5}\n"), HasSubstr("1.5 is out of range [0, 0.9]"));
 }
 
