@@ -68,7 +68,7 @@ function(legd_scenario_short name)
 endfunction()
 
 # Passing today.
-# push_walk: 24 pushes while walking (4 start times x 6 pushes), 23 survive (needs 95 %).
+# push_walk: 24 pushes while walking (4 start times x 6 pushes), 24 survive (needs 95 %).
 # payload_walk: 10 kg (Fig. 6); held on four feet while sagged, compensated, walks on.
 # slope_up/down: 30 degrees (Fig. 8), the walk on the configured plane (docs/controller.md).
 foreach(name IN ITEMS stand push load walk load_walk walk_long walk_grid friction_sweep push_walk payload_walk
@@ -80,7 +80,7 @@ endforeach()
 # cases in docs/results.md, "Envelope: the closed-loop static walk"). Registered DISABLED so
 # that CI stays green; `ctest -L scenario` lists them as "Not Run (Disabled)". Once the walk
 # passes one, move it to the list above (each takes seconds with two workers).
-#   ice:            mu 0.22 floor, controller mu 0.2 (Fig. 7); slides 143 mm in 10 s, not < 20 mm
+#   ice:            mu 0.22 floor, controller mu 0.2 (Fig. 7); slides 49.5 mm in 10 s, not < 20 mm
 foreach(name IN ITEMS ice)
   legd_scenario_short(${name} DISABLED)
 endforeach()
