@@ -181,8 +181,13 @@ TEST_F(LegdSpy, PrintDumpsOneChannelFieldByField) {
   publish_for(std::chrono::milliseconds(1500));
   const auto r = spy.finish(kBound);
   ASSERT_EQ(r.status, 0) << r.out << r.err;
-  EXPECT_THAT(r.out, StartsWith("LEGD_STATE robot_state_t\n  utime: 0\n  tick: 4000\n"
-                                "  daemon_mode: 3 (CONTROL)\n  num_joints: 2\n  q: [0.1 -0.2]\n"));
+  const std::string dump =
+      "LEGD_STATE robot_state_t\n  utime: 0\n  tick: 4000\n  daemon_mode: 3 (CONTROL)\n  num_joints: 2\n  q: [0.1 -0.2]\n";
+  const std::size_t at = r.out.find(dump);
+  ASSERT_NE(at, std::string::npos) << r.out;
+  // Before it, at most the undecodable message that follows each state in publish_for (the
+  // spy may join between the two): said in its line, not dumped.
+  EXPECT_TRUE(at == 0 || r.out.substr(0, at) == "LEGD_STATE robot_state_t: does not decode (40 bytes)\n") << r.out;
   EXPECT_THAT(r.out, HasSubstr("\n  base_position: [0 0 0.52]\n"));
   EXPECT_THAT(r.out, HasSubstr("\n  temperature: [40 41]\n"));
   EXPECT_THAT(r.out, HasSubstr("\n  foot_contact_probability: [0 0 0 0]\n"));
