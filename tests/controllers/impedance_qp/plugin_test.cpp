@@ -176,6 +176,7 @@ TEST(Plugin, ConfigErrorsNameTheKeyAndTheReason) {
       {"contact:\n  hold_stiffness: 2e5\n", "contact.hold_stiffness: 200000 is out of range [0, 100000]"},
       {"gait:\n  approach_height: 0.2\n", "gait.approach_height: 0.2 is out of range [0, 0.1]"},
       {"gait:\n  approach_speed: -0.1\n", "gait.approach_speed: -0.1 is out of range [0, 2]"},
+      {"gait:\n  max_sag: 1\n", "gait.max_sag: 1 is out of range [0, 0.5] m"},
   };
   for (const auto& [text, expected] : cases) {
     std::ofstream(path) << text;
