@@ -382,7 +382,7 @@ const GaitTargets& StaticWalk::update(double t, const GaitCommand& cmd_in, const
       const std::size_t i = static_cast<std::size_t>(f);
       if (leg_[i] != LegState::kStance) continue;
       // The slot's leg in its unloading ramp is meant to go light: it lifts at its time.
-      const bool unloading = walking_ && !lifted_ && f == slot_.leg && !hold_loaded_ && t >= slot_.lift - s_.unload_time;
+      const bool unloading = may_unload(f) && t >= slot_.lift - s_.unload_time;
       // Lost: no measured contact for contact_loss_ticks *and* the foot has moved off its
       // foothold by loss_distance (a lightly loaded foot that stays put reads no contact on
       // a force-threshold detector without being lost).
@@ -609,7 +609,7 @@ const GaitTargets& StaticWalk::update(double t, const GaitCommand& cmd_in, const
   for (int f = 0; f < kFeet; ++f) {
     const std::size_t i = static_cast<std::size_t>(f);
     double load = leg_[i] == LegState::kStance ? smooth((t - touch_t_[i]) / std::max(s_.load_time, 1e-3)) : 0.0;
-    if (walking_ && !lifted_ && !hold_loaded_ && f == slot_.leg && leg_[i] == LegState::kStance) {
+    if (may_unload(f) && leg_[i] == LegState::kStance) {
       const double T = std::min(s_.unload_time, 0.8 * (slot_.lift - slot_.start));
       if (T > 1e-3) load = std::min(load, 1.0 - smooth((t - (slot_.lift - T)) / T));
     }

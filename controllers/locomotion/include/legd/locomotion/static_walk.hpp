@@ -241,6 +241,9 @@ class StaticWalk {
   void advance_plan(double t) noexcept;
   double stance_deviation() const noexcept;
   bool all_down() const noexcept;
+  /// Foot f is the slot's leg before its lift-off and not held loaded: its unloading ramp
+  /// applies (the load factor, and the lost-contact check that leaves a light foot alone).
+  bool may_unload(int f) const noexcept { return walking_ && !lifted_ && !hold_loaded_ && f == slot_.leg; }
 
   WalkSettings s_;
   ZmpPreview preview_;
